@@ -1,0 +1,86 @@
+# gaussrx — one flat Makefile; areas add targets in mk/*.mk.
+PREFIX  ?= /usr/local
+CC      ?= cc
+STD     := -std=c11 -D_POSIX_C_SOURCE=200809L
+WARN    := -Wall -Wextra -Wpedantic -Werror -Wshadow -Wwrite-strings -Wundef
+OPT     ?= -O2 -g
+CFLAGS  ?=
+BUILD   ?= build
+ALL_CFLAGS = $(STD) $(WARN) $(OPT) -fPIC -Iinclude -Ilib $(CFLAGS) $(EXTRA_CFLAGS)
+LDLIBS  := -llapacke -llapack -lblas -ljansson -lm -lpthread
+SERVER_LDLIBS := -lmicrohttpd
+
+DEB_PACKAGES := build-essential pkg-config liblapacke-dev liblapack-dev libblas-dev \
+  libjansson-dev libmicrohttpd-dev libcmocka-dev curl python3 python3-jsonschema wrk
+
+LIB_SRC := $(wildcard lib/*.c)
+LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/%.o)
+SERVER_SRC := $(filter-out server/main.c,$(wildcard server/*.c))
+SERVER_OBJ := $(SERVER_SRC:%.c=$(BUILD)/%.o)
+
+.PHONY: all deps run test unit integration install sanitize bench clean
+all: $(BUILD)/libgaussrx.a $(BUILD)/libgaussrx.so $(BUILD)/gaussrxd $(BUILD)/gaussrx
+
+$(BUILD)/%.o: %.c $(wildcard include/*.h lib/*.h server/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -c $< -o $@
+
+$(BUILD)/libgaussrx.a: $(LIB_OBJ)
+	rm -f $@ && ar rcs $@ $^
+
+$(BUILD)/libgaussrx.so: $(LIB_OBJ)
+	$(CC) -shared -Wl,-soname,libgaussrx.so.0 -o $@ $^ $(LDFLAGS) $(LDLIBS)
+
+$(BUILD)/gaussrxd: $(BUILD)/server/main.o $(SERVER_OBJ) $(BUILD)/libgaussrx.a
+	$(CC) $(OPT) $(CFLAGS) $(EXTRA_CFLAGS) -o $@ $^ $(LDFLAGS) $(SERVER_LDLIBS) $(LDLIBS)
+
+$(BUILD)/gaussrx: $(BUILD)/cli/gaussrx.o $(BUILD)/libgaussrx.a
+	$(CC) $(OPT) $(CFLAGS) $(EXTRA_CFLAGS) -o $@ $^ $(LDFLAGS) $(LDLIBS)
+
+# Installs what is missing (as root), else prints the command to run.
+deps:
+	@missing=""; for p in $(DEB_PACKAGES) $(EXTRA_DEB_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -z "$$missing" ]; then echo "deps: all Debian packages present"; \
+	elif [ "$$(id -u)" = 0 ]; then echo "deps: installing$$missing"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
+	else echo "deps: missing$$missing; run: sudo apt-get install -y$$missing"; exit 1; fi
+
+run: deps all
+	./$(BUILD)/gaussrxd $(RUN_ARGS)
+
+# --- unit tests (cmocka): one binary per tests/unit/test_*.c
+UNIT_SRC := $(wildcard tests/unit/test_*.c)
+UNIT_BIN := $(UNIT_SRC:tests/unit/%.c=$(BUILD)/tests/%)
+UNIT_HELPERS := $(filter-out tests/unit/test_%.c,$(wildcard tests/unit/*.c))
+
+$(BUILD)/tests/%: tests/unit/%.c $(UNIT_HELPERS) $(wildcard tests/unit/*.h) $(BUILD)/libgaussrx.a
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Itests/unit -o $@ $< $(UNIT_HELPERS) $(BUILD)/libgaussrx.a $(LDFLAGS) -lcmocka $(LDLIBS)
+
+unit: $(UNIT_BIN)
+	@set -e; for t in $(UNIT_BIN); do echo "== $$t"; ./$$t; done
+
+test: deps all unit integration
+
+install: all
+	install -d $(DESTDIR)$(PREFIX)/include $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/gaussrx/schemas
+	install -m 644 include/gaussrx.h $(DESTDIR)$(PREFIX)/include/
+	install -m 644 $(BUILD)/libgaussrx.a $(DESTDIR)$(PREFIX)/lib/
+	install -m 755 $(BUILD)/libgaussrx.so $(DESTDIR)$(PREFIX)/lib/libgaussrx.so.0
+	ln -sf libgaussrx.so.0 $(DESTDIR)$(PREFIX)/lib/libgaussrx.so
+	install -m 755 $(BUILD)/gaussrxd $(BUILD)/gaussrx $(DESTDIR)$(PREFIX)/bin/
+	install -m 644 schemas/*.json $(DESTDIR)$(PREFIX)/share/gaussrx/schemas/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|0.1.0|' gaussrx.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/gaussrx.pc
+
+# The whole suite again, built with ASan + UBSan into build-san/.
+sanitize:
+	$(MAKE) BUILD=build-san OPT="-O1 -g -fno-omit-frame-pointer" \
+	  EXTRA_CFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined" \
+	  LDFLAGS="-fsanitize=address,undefined" all unit integration
+
+clean:
+	rm -rf build build-san build-fuzz
+
+-include mk/*.mk
