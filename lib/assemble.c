@@ -1,0 +1,177 @@
+/* Stage 2: assemble. The rows of J (physics.md §2) for one configuration,
+   and the products the solvers need — J q̈ + c, Jᵀλ applied to the bodies,
+   and the dense A = J M⁻¹ Jᵀ — without ever storing J itself: a row is its
+   direction e, and the rest follows from the joint's geometry. */
+#include "internal.h"
+#include "vec3.h"
+
+#include <string.h>
+
+int gx_layout_build(gx_layout *L, const struct gx_system *sys, const unsigned char *held,
+                    const unsigned char *stick_v, const unsigned char *stick_w)
+{
+    size_t r = 0;
+    for (size_t i = 0; i < sys->n; i++) {
+        const gx_load *ld = &sys->loads[i];
+        L->held[i] = held ? held[i] : 1;
+        L->stick_v[i] = L->held[i] && stick_v ? stick_v[i] : 0;
+        L->stick_w[i] = L->held[i] && stick_w ? stick_w[i] : 0;
+        L->off[i] = r;
+        if (!L->held[i]) { L->ntr[i] = L->nro[i] = 0; continue; }
+        int nt = 0, nr = 0;
+        for (int k = 0; k < ld->nv; k++) v3_set(L->e[r + nt++], ld->Bv + 3 * k);
+        for (int k = 0; L->stick_v[i] && k < ld->nfv; k++) v3_set(L->e[r + nt++], ld->Fv + 3 * k);
+        for (int k = 0; k < ld->nw; k++) v3_set(L->e[r + nt + nr++], ld->Bw + 3 * k);
+        for (int k = 0; L->stick_w[i] && k < ld->nfw; k++) v3_set(L->e[r + nt + nr++], ld->Fw + 3 * k);
+        L->ntr[i] = (unsigned char)nt;
+        L->nro[i] = (unsigned char)nr;
+        r += (size_t)(nt + nr);
+    }
+    L->n_loads = sys->n;
+    L->n_rows = r;
+    return 0;
+}
+
+/* Force R (translation rows) and couple M (rotation rows) that the rows of
+   load i carry for multipliers x; Hv, Hw the parts on stuck friction rows. */
+void gx_reaction_split(const struct gx_system *sys, const gx_layout *L, size_t i, const double *x, double *R,
+                       double *M, double *Hv, double *Hw)
+{
+    const gx_load *ld = &sys->loads[i];
+    size_t r = L->off[i];
+    v3_zero(R); v3_zero(M);
+    if (Hv) v3_zero(Hv);
+    if (Hw) v3_zero(Hw);
+    for (int k = 0; k < L->ntr[i]; k++, r++) {
+        double *dst = (k < ld->nv) ? R : Hv;
+        if (dst) v3_axpy(dst, x[r], L->e[r]);
+    }
+    for (int k = 0; k < L->nro[i]; k++, r++) {
+        double *dst = (k < ld->nw) ? M : Hw;
+        if (dst) v3_axpy(dst, x[r], L->e[r]);
+    }
+}
+
+/* q̈ = [a] + M⁻¹ (Jᵀx + friction): every pole force P (rows and friction)
+   acts on the load at its pole and, opposite, on the carrier at its pole. */
+void gx_apply_pole_forces(const struct gx_system *sys, const gx_layout *L, const double *x, const double *Pf,
+                          const double *Qf, int with_free, double *q)
+{
+    double F0[3] = {0, 0, 0}, M0[3] = {0, 0, 0};
+    for (size_t i = 0; i < sys->n; i++) {
+        const gx_load *ld = &sys->loads[i];
+        double P[3] = {0, 0, 0}, Q[3] = {0, 0, 0}, t[3];
+        if (x && lay_rows(L, i)) {
+            size_t r = L->off[i];
+            for (int k = 0; k < L->ntr[i]; k++, r++) v3_axpy(P, x[r], L->e[r]);
+            for (int k = 0; k < L->nro[i]; k++, r++) v3_axpy(Q, x[r], L->e[r]);
+        }
+        if (Pf) { v3_add(P, P, Pf + 3 * i); v3_add(Q, Q, Qf + 3 * i); }
+        double *qi = q + 6 * (i + 1);
+        v3_cross(t, ld->rho, P);
+        v3_add(t, t, Q);
+        m3_mul_v(qi + 3, ld->invI, t);
+        v3_scale(qi, ld->inv_m, P);
+        if (with_free) { v3_add(qi, qi, ld->a_lin); v3_add(qi + 3, qi + 3, ld->a_ang); }
+        v3_sub(F0, F0, P);
+        v3_cross(t, ld->r0, P);
+        v3_sub(M0, M0, t);
+        v3_sub(M0, M0, Q);
+    }
+    v3_scale(q, sys->inv_m0, F0);
+    m3_mul_v(q + 3, sys->invI0, M0);
+    if (with_free) { v3_add(q, q, sys->a0_lin); v3_add(q + 3, q + 3, sys->a0_ang); }
+}
+
+/* Relative acceleration of joint i seen from the carrier (all six directions):
+   lin = V̇_i + ω̇_i×ρ_i − V̇_0 − ω̇_0×r_i0 [+ c_iv],  ang = ω̇_i − ω̇_0 [+ c_iω]. */
+void gx_rel_acc(const struct gx_system *sys, size_t i, const double *q, int with_c, double *lin, double *ang)
+{
+    const gx_load *ld = &sys->loads[i];
+    const double *qi = q + 6 * (i + 1);
+    double t[3];
+    v3_cross(t, qi + 3, ld->rho);
+    v3_add(lin, qi, t);
+    v3_sub(lin, lin, q);
+    v3_cross(t, q + 3, ld->r0);
+    v3_sub(lin, lin, t);
+    v3_sub(ang, qi + 3, q + 3);
+    if (with_c) { v3_add(lin, lin, ld->cv); v3_add(ang, ang, ld->cw); }
+}
+
+/* out = J q̈ [+ c], row by row. */
+void gx_rows_of(const struct gx_system *sys, const gx_layout *L, const double *q, int with_c, double *out)
+{
+    for (size_t i = 0; i < sys->n; i++) {
+        if (!lay_rows(L, i)) continue;
+        double lin[3], ang[3];
+        gx_rel_acc(sys, i, q, with_c, lin, ang);
+        size_t r = L->off[i];
+        for (int k = 0; k < L->ntr[i]; k++, r++) out[r] = v3_dot(L->e[r], lin);
+        for (int k = 0; k < L->nro[i]; k++, r++) out[r] = v3_dot(L->e[r], ang);
+    }
+}
+
+/* The 6-wide rows of load i on the load (g) and on the carrier (h):
+   translation e: g = (e, ρ×e), h = −(e, r0×e); rotation e: g = (0, e), h = −(0, e). */
+void gx_load_rows(const struct gx_system *sys, const gx_layout *L, size_t i, double (*g)[6], double (*h)[6])
+{
+    const gx_load *ld = &sys->loads[i];
+    size_t r = L->off[i];
+    int n = lay_rows(L, i);
+    for (int k = 0; k < n; k++, r++) {
+        const double *e = L->e[r];
+        if (k < L->ntr[i]) {
+            v3_set(g[k], e);
+            v3_cross(g[k] + 3, ld->rho, e);
+            v3_scale(h[k], -1.0, e);
+            v3_cross(h[k] + 3, e, ld->r0);
+        } else {
+            v3_zero(g[k]);
+            v3_set(g[k] + 3, e);
+            v3_zero(h[k]);
+            v3_scale(h[k] + 3, -1.0, e);
+        }
+    }
+}
+
+/* u W v for a body's inverse mass matrix W = diag(E/m, I⁻¹). */
+double gx_wdot(double inv_m, const double *invI, const double *u, const double *v)
+{
+    double t[3];
+    m3_mul_v(t, invI, v + 3);
+    return inv_m * v3_dot(u, v) + v3_dot(u + 3, t);
+}
+
+/* A = J M⁻¹ Jᵀ, n_rows × n_rows row-major: the per-load blocks G_i W_i G_iᵀ
+   plus the carrier's coupling H W_0 Hᵀ of every pair of rows. hbuf holds
+   12 n_rows doubles (H and W_0 Hᵀ). */
+void gx_form_dense(const struct gx_system *sys, const gx_layout *L, double *A, double *hbuf)
+{
+    size_t n = L->n_rows;
+    memset(A, 0, n * n * sizeof *A);
+    double g[6][6], h[6][6];
+    double (*H)[6] = (double (*)[6])hbuf, (*WH)[6] = (double (*)[6])(hbuf + 6 * n);
+    for (size_t i = 0; i < sys->n; i++) {
+        int ni = lay_rows(L, i);
+        if (!ni) continue;
+        size_t o = L->off[i];
+        gx_load_rows(sys, L, i, g, h);
+        for (int a = 0; a < ni; a++) {
+            memcpy(H[o + a], h[a], sizeof h[a]);
+            v3_scale(WH[o + a], sys->inv_m0, h[a]);
+            m3_mul_v(WH[o + a] + 3, sys->invI0, h[a] + 3);
+            for (int b = 0; b <= a; b++) {
+                double v = gx_wdot(sys->loads[i].inv_m, sys->loads[i].invI, g[a], g[b]);
+                A[(o + a) * n + o + b] = A[(o + b) * n + o + a] = v;
+            }
+        }
+    }
+    for (size_t a = 0; a < n; a++)
+        for (size_t b = 0; b <= a; b++) {
+            double v = 0;
+            for (int k = 0; k < 6; k++) v += H[b][k] * WH[a][k];
+            A[a * n + b] += v;
+            if (a != b) A[b * n + a] += v;
+        }
+}

@@ -1,0 +1,524 @@
+/* The request codec (request-format.md): jansson's tree into a
+   gx_system_def, with the schema's rules — types, required and unknown
+   fields — reported by JSON pointer, then gx_system_new() for the physics. */
+#include "internal.h"
+
+#include <jansson.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct dec {
+    gx_error *err;
+    char ptr[GX_POINTER_MAX];
+    size_t len;
+} dec;
+
+/* Pointer building: push a key or index, pop back to a saved length. */
+static size_t push_key(dec *d, const char *key)
+{
+    size_t saved = d->len;
+    char *p = d->ptr + d->len;
+    size_t room = sizeof d->ptr - d->len;
+    if (room > 1) { *p++ = '/'; room--; }
+    for (; *key && room > 2; key++) {
+        if (*key == '~' || *key == '/') { *p++ = '~'; *p++ = *key == '~' ? '0' : '1'; room -= 2; }
+        else { *p++ = *key; room--; }
+    }
+    *p = '\0';
+    d->len = (size_t)(p - d->ptr);
+    return saved;
+}
+
+static size_t push_index(dec *d, size_t i)
+{
+    size_t saved = d->len;
+    int n = snprintf(d->ptr + d->len, sizeof d->ptr - d->len, "/%zu", i);
+    if (n > 0) d->len += (size_t)n < sizeof d->ptr - d->len ? (size_t)n : sizeof d->ptr - d->len - 1;
+    return saved;
+}
+
+static void pop(dec *d, size_t saved)
+{
+    d->len = saved;
+    d->ptr[saved] = '\0';
+}
+
+static int fail(dec *d, const char *what)
+{
+    gx_fail(d->err, GX_INVALID_REQUEST, d->ptr, "%s: %s", d->ptr[0] ? d->ptr : "(document)", what);
+    return -1;
+}
+
+/* Only the listed keys: a misspelt "gravty" must not pass silently. */
+static int only_keys(dec *d, json_t *obj, const char *const *keys)
+{
+    const char *k;
+    json_t *v;
+    json_object_foreach(obj, k, v) {
+        int ok = 0;
+        for (const char *const *p = keys; *p; p++)
+            if (!strcmp(*p, k)) { ok = 1; break; }
+        if (!ok) {
+            size_t s = push_key(d, k);
+            fail(d, "unknown field");
+            pop(d, s);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static int get_number(dec *d, json_t *v, double *out)
+{
+    if (!json_is_number(v)) return fail(d, "must be a number");
+    *out = json_number_value(v);
+    return 0;
+}
+
+static int get_vec(dec *d, json_t *v, double *out, size_t n)
+{
+    if (!json_is_array(v) || json_array_size(v) != n) {
+        char what[48];
+        snprintf(what, sizeof what, "must be an array of %zu numbers", n);
+        return fail(d, what);
+    }
+    for (size_t i = 0; i < n; i++) {
+        size_t s = push_index(d, i);
+        if (get_number(d, json_array_get(v, i), out + i)) return -1;
+        pop(d, s);
+    }
+    return 0;
+}
+
+static int get_mat3(dec *d, json_t *v, double (*m)[3])
+{
+    if (!json_is_array(v) || json_array_size(v) != 3) return fail(d, "must be 3 rows of 3 numbers");
+    for (size_t i = 0; i < 3; i++) {
+        size_t s = push_index(d, i);
+        if (get_vec(d, json_array_get(v, i), m[i], 3)) return -1;
+        pop(d, s);
+    }
+    return 0;
+}
+
+/* Field helpers: look up key, push it, run, pop. */
+#define FIELD(d, obj, key, var) json_t *var = json_object_get(obj, key)
+
+static int opt_vec(dec *d, json_t *obj, const char *key, double *out, int *present)
+{
+    FIELD(d, obj, key, v);
+    if (present) *present = v != NULL;
+    if (!v) return 0;
+    size_t s = push_key(d, key);
+    int rc = get_vec(d, v, out, 3);
+    pop(d, s);
+    return rc;
+}
+
+static int need(dec *d, json_t *obj, const char *key, json_t **out)
+{
+    *out = json_object_get(obj, key);
+    if (*out) return 0;
+    size_t s = push_key(d, key);
+    fail(d, "required field missing");
+    pop(d, s);
+    return -1;
+}
+
+static int get_object(dec *d, json_t *v, const char *const *keys)
+{
+    if (!json_is_object(v)) return fail(d, "must be an object");
+    return only_keys(d, v, keys);
+}
+
+static int get_inertia(dec *d, json_t *v, double (*I)[3])
+{
+    memset(I, 0, 9 * sizeof(double));
+    if (json_is_array(v) && json_array_size(v) == 3 && json_is_number(json_array_get(v, 0))) {
+        double diag[3];
+        if (get_vec(d, v, diag, 3)) return -1;
+        for (int k = 0; k < 3; k++) I[k][k] = diag[k];
+        return 0;
+    }
+    if (!json_is_array(v) || json_array_size(v) != 3) return fail(d, "must be 3 numbers (diagonal) or 3 rows of 3 numbers");
+    return get_mat3(d, v, I);
+}
+
+static int get_pair(dec *d, json_t *body, const char *key, const char *k1, const char *k2, double *v1, double *v2)
+{
+    static const char *const active_keys[] = {"force", "moment", NULL};
+    static const char *const free_keys[] = {"linear", "angular", NULL};
+    json_t *v = json_object_get(body, key);
+    size_t s = push_key(d, key);
+    int rc = get_object(d, v, !strcmp(k1, "force") ? active_keys : free_keys) || opt_vec(d, v, k1, v1, NULL) ||
+             opt_vec(d, v, k2, v2, NULL);
+    pop(d, s);
+    return rc;
+}
+
+static int get_body(dec *d, json_t *v, gx_body_def *b, int is_load)
+{
+    static const char *const carrier_keys[] = {"name", "mass", "inertia", "angular_velocity", "active",
+                                               "free_acceleration", NULL};
+    static const char *const load_keys[] = {"name", "mass", "inertia", "angular_velocity", "active",
+                                            "free_acceleration", "orientation", "joint", NULL};
+    if (get_object(d, v, is_load ? load_keys : carrier_keys)) return -1;
+    json_t *x;
+    if ((x = json_object_get(v, "name")) || is_load) {
+        if (need(d, v, "name", &x)) return -1;
+        size_t s = push_key(d, "name");
+        if (!json_is_string(x)) return fail(d, "must be a string");
+        if (!json_string_length(x)) return fail(d, "must not be empty");
+        if (strlen(json_string_value(x)) != json_string_length(x)) return fail(d, "must not contain NUL");
+        b->name = json_string_value(x);
+        pop(d, s);
+    }
+    if (need(d, v, "mass", &x)) return -1;
+    size_t s = push_key(d, "mass");
+    if (get_number(d, x, &b->mass)) return -1;
+    pop(d, s);
+    if (need(d, v, "inertia", &x)) return -1;
+    s = push_key(d, "inertia");
+    if (get_inertia(d, x, b->inertia)) return -1;
+    pop(d, s);
+    if (opt_vec(d, v, "angular_velocity", b->angular_velocity, &b->has_angular_velocity)) return -1;
+    json_t *act = json_object_get(v, "active"), *fa = json_object_get(v, "free_acceleration");
+    if (act && fa) {
+        s = push_key(d, "free_acceleration");
+        return fail(d, "give either \"active\" or \"free_acceleration\", not both");
+    }
+    b->motion = fa ? GX_MOTION_FREE_ACCELERATION : GX_MOTION_ACTIVE;
+    if (act && get_pair(d, v, "active", "force", "moment", b->force, b->moment)) return -1;
+    if (fa && get_pair(d, v, "free_acceleration", "linear", "angular", b->linear, b->angular)) return -1;
+    return 0;
+}
+
+static int get_orientation(dec *d, json_t *v, gx_load_def *ld)
+{
+    static const char *const q_keys[] = {"quaternion", NULL};
+    if (json_is_object(v)) {
+        json_t *q;
+        if (only_keys(d, v, q_keys) || need(d, v, "quaternion", &q)) return -1;
+        size_t s = push_key(d, "quaternion");
+        if (get_vec(d, q, ld->quaternion, 4)) return -1;
+        pop(d, s);
+        ld->orientation_kind = GX_ORIENTATION_QUATERNION;
+        return 0;
+    }
+    if (!json_is_array(v)) return fail(d, "must be 3 rows of 3 numbers or {\"quaternion\": [w, x, y, z]}");
+    ld->orientation_kind = GX_ORIENTATION_MATRIX;
+    return get_mat3(d, v, ld->orientation);
+}
+
+static int get_directions(dec *d, json_t *obj, const char *key, double (*out)[3], int *n)
+{
+    json_t *v = json_object_get(obj, key);
+    *n = 0;
+    if (!v) return 0;
+    size_t s = push_key(d, key);
+    if (!json_is_array(v) || json_array_size(v) > 3) return fail(d, "must be an array of 0 to 3 directions");
+    for (size_t k = 0; k < json_array_size(v); k++) {
+        size_t s2 = push_index(d, k);
+        if (get_vec(d, json_array_get(v, k), out[k], 3)) return -1;
+        pop(d, s2);
+    }
+    *n = (int)json_array_size(v);
+    pop(d, s);
+    return 0;
+}
+
+static int joint_type(dec *d, json_t *v, gx_joint_type *t)
+{
+    if (!json_is_string(v)) return fail(d, "must be a string");
+    for (int k = 0; k < GX_JOINT_TYPE_COUNT; k++)
+        if (!strcmp(json_string_value(v), gx_joint_type_name((gx_joint_type)k))) { *t = (gx_joint_type)k; return 0; }
+    return fail(d, "must be one of fixed, spherical, revolute, prismatic, cylindrical, planar, custom");
+}
+
+static int get_friction(dec *d, json_t *v, gx_joint_def *j)
+{
+    static const char *const keys[] = {"coefficient", "radius", NULL};
+    json_t *x;
+    if (get_object(d, v, keys) || need(d, v, "coefficient", &x)) return -1;
+    size_t s = push_key(d, "coefficient");
+    if (get_number(d, x, &j->friction_coefficient)) return -1;
+    pop(d, s);
+    if ((x = json_object_get(v, "radius"))) {
+        s = push_key(d, "radius");
+        if (get_number(d, x, &j->friction_radius)) return -1;
+        pop(d, s);
+    }
+    j->has_friction = 1;
+    return 0;
+}
+
+static int get_joint(dec *d, json_t *v, gx_joint_def *j)
+{
+    static const char *const keys[] = {"type", "pole", "axis", "constrained", "relative_velocity", "friction", NULL};
+    static const char *const pole_keys[] = {"load", "carrier", NULL};
+    static const char *const con_keys[] = {"translation", "rotation", NULL};
+    json_t *x, *y;
+    if (get_object(d, v, keys) || need(d, v, "type", &x)) return -1;
+    size_t s = push_key(d, "type");
+    if (joint_type(d, x, &j->type)) return -1;
+    pop(d, s);
+    if (need(d, v, "pole", &x)) return -1;
+    s = push_key(d, "pole");
+    if (get_object(d, x, pole_keys) || need(d, x, "load", &y) || need(d, x, "carrier", &y) ||
+        opt_vec(d, x, "load", j->pole_load, NULL) || opt_vec(d, x, "carrier", j->pole_carrier, NULL))
+        return -1;
+    pop(d, s);
+    if (opt_vec(d, v, "axis", j->axis, &j->has_axis) || opt_vec(d, v, "relative_velocity", j->relative_velocity, NULL))
+        return -1;
+    x = json_object_get(v, "constrained");
+    if (j->type == GX_JOINT_CUSTOM && need(d, v, "constrained", &x)) return -1;
+    if (x) {
+        s = push_key(d, "constrained");
+        if (j->type != GX_JOINT_CUSTOM) return fail(d, "only a custom joint takes \"constrained\"");
+        if (get_object(d, x, con_keys) || get_directions(d, x, "translation", j->translation, &j->n_translation) ||
+            get_directions(d, x, "rotation", j->rotation, &j->n_rotation))
+            return -1;
+        if (j->n_translation + j->n_rotation == 0) return fail(d, "needs at least one direction in all");
+        pop(d, s);
+    }
+    if ((x = json_object_get(v, "friction"))) {
+        s = push_key(d, "friction");
+        if (get_friction(d, x, j)) return -1;
+        pop(d, s);
+    }
+    return 0;
+}
+
+static int get_load(dec *d, json_t *v, gx_load_def *ld)
+{
+    gx_load_def_init(ld);
+    if (get_body(d, v, &ld->body, 1)) return -1;
+    json_t *x = json_object_get(v, "orientation");
+    if (x) {
+        size_t s = push_key(d, "orientation");
+        if (get_orientation(d, x, ld)) return -1;
+        pop(d, s);
+    }
+    if (need(d, v, "joint", &x)) return -1;
+    size_t s = push_key(d, "joint");
+    if (get_joint(d, x, &ld->joint)) return -1;
+    pop(d, s);
+    return 0;
+}
+
+static int enum_of(dec *d, json_t *v, const char *const *names, int *out, const char *what)
+{
+    if (!json_is_string(v)) return fail(d, "must be a string");
+    for (int k = 0; names[k]; k++)
+        if (!strcmp(names[k], json_string_value(v))) { *out = k; return 0; }
+    return fail(d, what);
+}
+
+static int get_friction_options(dec *d, json_t *v, gx_options *o)
+{
+    static const char *const keys[] = {"tolerance", "max_iterations", "method", NULL};
+    static const char *const methods[] = {"accelerated", "fixed_point", NULL};
+    if (get_object(d, v, keys)) return -1;
+    json_t *x;
+    size_t s;
+    if ((x = json_object_get(v, "tolerance"))) {
+        s = push_key(d, "tolerance");
+        if (get_number(d, x, &o->friction_tolerance)) return -1;
+        if (!(o->friction_tolerance > 0)) return fail(d, "must be > 0");
+        pop(d, s);
+    }
+    if ((x = json_object_get(v, "max_iterations"))) {
+        s = push_key(d, "max_iterations");
+        if (!json_is_integer(x)) return fail(d, "must be an integer");
+        json_int_t it = json_integer_value(x);
+        if (it < 1 || it > 10000) return fail(d, "must be 1 to 10000");
+        o->friction_max_iterations = (int)it;
+        pop(d, s);
+    }
+    if ((x = json_object_get(v, "method"))) {
+        int m;
+        s = push_key(d, "method");
+        if (enum_of(d, x, methods, &m, "must be \"fixed_point\" or \"accelerated\"")) return -1;
+        o->friction_method = (gx_friction_method)m;
+        pop(d, s);
+    }
+    return 0;
+}
+
+static int get_release(dec *d, json_t *v, gx_options *o, const char ***names)
+{
+    if (json_is_string(v)) {
+        if (strcmp(json_string_value(v), "all")) return fail(d, "must be \"all\" or a list of load names");
+        o->release_all = 1;
+        return 0;
+    }
+    if (!json_is_array(v) || json_array_size(v) == 0) return fail(d, "must be \"all\" or a non-empty list of load names");
+    size_t n = json_array_size(v);
+    *names = calloc(n, sizeof **names);
+    if (!*names) { gx_fail(d->err, GX_INTERNAL, "", "out of memory"); return -1; }
+    for (size_t k = 0; k < n; k++) {
+        json_t *x = json_array_get(v, k);
+        size_t s = push_index(d, k);
+        if (!json_is_string(x) || !json_string_length(x)) return fail(d, "must be a non-empty load name");
+        (*names)[k] = json_string_value(x);
+        pop(d, s);
+    }
+    o->n_release = n;
+    o->release = *names;
+    return 0;
+}
+
+static int get_options(dec *d, json_t *v, gx_options *o, const char ***names)
+{
+    static const char *const keys[] = {"friction", "solver", "release", "include_matrix", NULL};
+    static const char *const solvers[] = {"auto", "dense", "structured", NULL};
+    if (get_object(d, v, keys)) return -1;
+    json_t *x;
+    size_t s;
+    if ((x = json_object_get(v, "friction"))) {
+        s = push_key(d, "friction");
+        if (get_friction_options(d, x, o)) return -1;
+        pop(d, s);
+    }
+    if ((x = json_object_get(v, "solver"))) {
+        int k;
+        s = push_key(d, "solver");
+        if (enum_of(d, x, solvers, &k, "must be \"auto\", \"dense\" or \"structured\"")) return -1;
+        o->solver = (gx_solver_kind)k;
+        pop(d, s);
+    }
+    if ((x = json_object_get(v, "release"))) {
+        s = push_key(d, "release");
+        if (get_release(d, x, o, names)) return -1;
+        pop(d, s);
+    }
+    if ((x = json_object_get(v, "include_matrix"))) {
+        s = push_key(d, "include_matrix");
+        if (!json_is_boolean(x)) return fail(d, "must be true or false");
+        o->include_matrix = json_is_true(x);
+        pop(d, s);
+    }
+    return 0;
+}
+
+static int decode_def(dec *d, json_t *root, const gx_limits *lim, gx_system_def *def, const char ***names)
+{
+    static const char *const keys[] = {"carrier", "loads", "gravity", "options", NULL};
+    json_t *x;
+    if (get_object(d, root, keys) || need(d, root, "carrier", &x)) return -1;
+    size_t s = push_key(d, "carrier");
+    if (get_body(d, x, &def->carrier, 0)) return -1;
+    pop(d, s);
+    if (need(d, root, "loads", &x)) return -1;
+    s = push_key(d, "loads");
+    if (!json_is_array(x)) return fail(d, "must be an array of loads");
+    size_t n = json_array_size(x);
+    if (n == 0) return fail(d, "must hold at least one load");
+    if (lim && lim->max_loads && n > lim->max_loads) {
+        gx_fail(d->err, GX_TOO_LARGE, d->ptr, "/loads: %zu loads is more than the limit of %zu", n, lim->max_loads);
+        return -1;
+    }
+    def->loads = malloc(n * sizeof *def->loads);
+    if (!def->loads) { gx_fail(d->err, GX_INTERNAL, "", "out of memory"); return -1; }
+    def->n_loads = n;
+    for (size_t i = 0; i < n; i++) {
+        size_t s2 = push_index(d, i);
+        if (get_load(d, json_array_get(x, i), &def->loads[i])) return -1;
+        pop(d, s2);
+    }
+    pop(d, s);
+    if (opt_vec(d, root, "gravity", def->gravity, NULL)) return -1;
+    if ((x = json_object_get(root, "options"))) {
+        s = push_key(d, "options");
+        if (get_options(d, x, &def->options, names)) return -1;
+        pop(d, s);
+    }
+    return 0;
+}
+
+static gx_system *decode_tree(json_t *root, const gx_limits *lim, gx_error *err)
+{
+    dec d = {err, "", 0};
+    gx_system_def def;
+    gx_system_def_init(&def);
+    const char **names = NULL;
+    gx_system *sys = NULL;
+    if (!decode_def(&d, root, lim, &def, &names)) sys = gx_system_new(&def, err);
+    free(def.loads);
+    free(names);
+    return sys;
+}
+
+static json_t *parse(const char *json, size_t len, gx_error *err)
+{
+    json_error_t je;
+    json_t *root = json_loadb(json, len, JSON_REJECT_DUPLICATES, &je);
+    if (!root) {
+        gx_fail(err, GX_MALFORMED_JSON, "", "%s", je.text);
+        if (err) { err->line = je.line > 0 ? je.line : 1; err->column = je.column > 0 ? je.column : 1; }
+    }
+    return root;
+}
+
+gx_system *gx_decode(const char *json, size_t len, const gx_limits *lim, gx_error *err)
+{
+    gx_error local;
+    if (!err) err = &local;
+    gx_error_clear(err);
+    json_t *root = parse(json, len, err);
+    if (!root) return NULL;
+    gx_system *sys = decode_tree(root, lim, err);
+    json_decref(root);
+    return sys;
+}
+
+struct gx_batch {
+    json_t *root;
+    json_t *cases;
+};
+
+gx_batch *gx_batch_parse(const char *json, size_t len, gx_error *err)
+{
+    gx_error local;
+    if (!err) err = &local;
+    gx_error_clear(err);
+    json_t *root = parse(json, len, err);
+    if (!root) return NULL;
+    dec d = {err, "", 0};
+    static const char *const keys[] = {"cases", NULL};
+    json_t *cases = NULL;
+    if (get_object(&d, root, keys) || need(&d, root, "cases", &cases)) { json_decref(root); return NULL; }
+    if (!json_is_array(cases)) {
+        push_key(&d, "cases");
+        fail(&d, "must be an array of request documents");
+        json_decref(root);
+        return NULL;
+    }
+    gx_batch *b = malloc(sizeof *b);
+    if (!b) { json_decref(root); gx_fail(err, GX_INTERNAL, "", "out of memory"); return NULL; }
+    b->root = root;
+    b->cases = cases;
+    return b;
+}
+
+size_t gx_batch_count(const gx_batch *b) { return b ? json_array_size(b->cases) : 0; }
+
+gx_system *gx_batch_decode_case(const gx_batch *b, size_t i, const gx_limits *lim, gx_error *err)
+{
+    gx_error local;
+    if (!err) err = &local;
+    gx_error_clear(err);
+    if (!b || i >= json_array_size(b->cases)) {
+        gx_fail(err, GX_INTERNAL, "", "no such case");
+        return NULL;
+    }
+    return decode_tree(json_array_get(b->cases, i), lim, err);
+}
+
+void gx_batch_free(gx_batch *b)
+{
+    if (!b) return;
+    json_decref(b->root);
+    free(b);
+}

@@ -1,0 +1,451 @@
+/* The response codec (response-format.md): the solution written straight
+   into a buffer, no tree, numbers by gx_format_double. */
+#include "internal.h"
+#include "vec3.h"
+
+#include <stdio.h>
+#include <string.h>
+
+typedef struct out {
+    gx_buf *b;
+    int failed;
+} out;
+
+static void put(out *o, const char *s, size_t n)
+{
+    if (!o->failed && gx_buf_append(o->b, s, n)) o->failed = 1;
+}
+#define PUT(o, lit) put(o, lit, sizeof(lit) - 1)
+
+static void num(out *o, double v)
+{
+    if (o->failed || gx_buf_reserve(o->b, 32)) { o->failed = 1; return; }
+    o->b->len += (size_t)gx_format_double(v, o->b->data + o->b->len);
+    o->b->data[o->b->len] = '\0';
+}
+
+static void str(out *o, const char *s)
+{
+    PUT(o, "\"");
+    const char *run = s;
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c >= 0x20 && c != '"' && c != '\\') continue;
+        put(o, run, (size_t)(s - run));
+        char esc[8];
+        if (c == '"') memcpy(esc, "\\\"", 3);
+        else if (c == '\\') memcpy(esc, "\\\\", 3);
+        else if (c == '\n') memcpy(esc, "\\n", 3);
+        else if (c == '\t') memcpy(esc, "\\t", 3);
+        else if (c == '\r') memcpy(esc, "\\r", 3);
+        else snprintf(esc, sizeof esc, "\\u%04x", c);
+        put(o, esc, strlen(esc));
+        run = s + 1;
+    }
+    put(o, run, (size_t)(s - run));
+    PUT(o, "\"");
+}
+
+static void key(out *o, const char *k)
+{
+    str(o, k);
+    PUT(o, ":");
+}
+
+static void vec(out *o, const double *v, int n)
+{
+    PUT(o, "[");
+    for (int k = 0; k < n; k++) {
+        if (k) PUT(o, ",");
+        num(o, v[k]);
+    }
+    PUT(o, "]");
+}
+
+static void kvec(out *o, const char *k, const double *v)
+{
+    key(o, k);
+    vec(o, v, 3);
+}
+
+static void knum(out *o, const char *k, double v)
+{
+    key(o, k);
+    num(o, v);
+}
+
+static void kint(out *o, const char *k, long v)
+{
+    char t[24];
+    key(o, k);
+    int n = snprintf(t, sizeof t, "%ld", v);
+    put(o, t, (size_t)n);
+}
+
+static void kstr(out *o, const char *k, const char *v)
+{
+    key(o, k);
+    str(o, v);
+}
+
+static void rows(out *o, const double *m, int n)
+{
+    PUT(o, "[");
+    for (int k = 0; k < n; k++) {
+        if (k) PUT(o, ",");
+        vec(o, m + 3 * k, 3);
+    }
+    PUT(o, "]");
+}
+
+static const char *load_name(const gx_system *sys, size_t i) { return gx_system_body_name(sys, i + 1); }
+
+static void joint(out *o, const gx_system *sys, const gx_joint_result *j)
+{
+    PUT(o, "{");
+    kstr(o, "load", load_name(sys, j->load));
+    PUT(o, ",");
+    kstr(o, "type", gx_joint_type_name(j->type));
+    PUT(o, ",");
+    kvec(o, "force", j->force);
+    PUT(o, ",");
+    kvec(o, "moment", j->moment);
+    PUT(o, ",");
+    kvec(o, "force_load_axes", j->force_load_axes);
+    PUT(o, ",");
+    kvec(o, "moment_load_axes", j->moment_load_axes);
+    PUT(o, ",\"basis\":{\"translation\":");
+    rows(o, &j->basis_translation[0][0], j->n_translation);
+    PUT(o, ",\"rotation\":");
+    rows(o, &j->basis_rotation[0][0], j->n_rotation);
+    PUT(o, "},\"multipliers\":{\"translation\":");
+    vec(o, j->multipliers_translation, j->n_translation);
+    PUT(o, ",\"rotation\":");
+    vec(o, j->multipliers_rotation, j->n_rotation);
+    PUT(o, "},\"friction\":{");
+    kstr(o, "state", gx_friction_state_name(j->state));
+    PUT(o, ",");
+    kstr(o, "slide", gx_friction_state_name(j->slide));
+    PUT(o, ",");
+    kstr(o, "turn", gx_friction_state_name(j->turn));
+    PUT(o, ",");
+    kvec(o, "force", j->friction_force);
+    PUT(o, ",");
+    kvec(o, "moment", j->friction_moment);
+    PUT(o, "}}");
+}
+
+static void joints(out *o, const gx_system *sys, const gx_joint_result *js, size_t n)
+{
+    PUT(o, "[");
+    for (size_t k = 0; k < n; k++) {
+        if (k) PUT(o, ",");
+        joint(o, sys, &js[k]);
+    }
+    PUT(o, "]");
+}
+
+static void body_motion(out *o, const gx_body_motion *m)
+{
+    kvec(o, "linear", m->linear);
+    PUT(o, ",");
+    kvec(o, "angular", m->angular);
+}
+
+static void motion(out *o, const gx_system *sys, const gx_motion *m)
+{
+    PUT(o, "{\"carrier\":{");
+    body_motion(o, &m->carrier);
+    PUT(o, "},\"loads\":[");
+    size_t n = gx_system_load_count(sys);
+    for (size_t i = 0; i < n; i++) {
+        if (i) PUT(o, ",");
+        PUT(o, "{");
+        kstr(o, "name", load_name(sys, i));
+        PUT(o, ",");
+        body_motion(o, &m->loads[i]);
+        PUT(o, "}");
+    }
+    PUT(o, "]}");
+}
+
+static void least_constraint(out *o, const gx_system *sys, const gx_solution *s)
+{
+    PUT(o, "{");
+    knum(o, "min_delta_z", s->min_delta_z);
+    PUT(o, ",\"by_body\":{");
+    size_t n = gx_system_load_count(sys);
+    for (size_t b = 0; b <= n; b++) {
+        if (b) PUT(o, ",");
+        knum(o, gx_system_body_name(sys, b), s->delta_z_by_body[b]);
+    }
+    PUT(o, "}}");
+}
+
+static void history(out *o, const gx_system *sys, const gx_solution *s)
+{
+    const gx_friction_report *f = &s->friction;
+    PUT(o, "[");
+    for (size_t k = 0; k < f->n_history; k++) {
+        const gx_iteration *it = &f->history[k];
+        if (k) PUT(o, ",");
+        PUT(o, "{");
+        kint(o, "iteration", it->iteration);
+        PUT(o, ",\"relative_change\":");
+        if (it->has_relative_change) num(o, it->relative_change);
+        else PUT(o, "null");
+        PUT(o, ",");
+        knum(o, "min_delta_z", it->min_delta_z);
+        PUT(o, ",\"joints\":[");
+        for (size_t j = 0; j < s->n_joints; j++) {
+            const gx_history_joint *h = &it->joints[j];
+            if (j) PUT(o, ",");
+            PUT(o, "{");
+            kstr(o, "load", load_name(sys, s->joints[j].load));
+            PUT(o, ",");
+            kvec(o, "force", h->force);
+            PUT(o, ",");
+            kvec(o, "moment", h->moment);
+            PUT(o, ",");
+            kvec(o, "friction_force", h->friction_force);
+            PUT(o, ",");
+            kvec(o, "friction_moment", h->friction_moment);
+            PUT(o, "}");
+        }
+        PUT(o, "]}");
+    }
+    PUT(o, "]");
+}
+
+static void friction_report(out *o, const gx_system *sys, const gx_solution *s)
+{
+    const gx_friction_report *f = &s->friction;
+    PUT(o, "{\"converged\":");
+    if (f->converged) PUT(o, "true");
+    else PUT(o, "false");
+    PUT(o, ",");
+    kstr(o, "method", gx_friction_method_name(f->method));
+    PUT(o, ",");
+    kint(o, "iterations", f->iterations);
+    PUT(o, ",");
+    kint(o, "rounds", f->rounds);
+    PUT(o, ",\"history\":");
+    history(o, sys, s);
+    PUT(o, "}");
+}
+
+static void separation(out *o, const gx_system *sys, const gx_separation *sp)
+{
+    PUT(o, "{\"released\":[");
+    for (size_t k = 0; k < sp->n_released; k++) {
+        if (k) PUT(o, ",");
+        str(o, load_name(sys, sp->released[k]));
+    }
+    PUT(o, "],\"accelerations_after\":");
+    motion(o, sys, &sp->accelerations_after);
+    PUT(o, ",\"joints_after\":");
+    joints(o, sys, sp->joints_after, sp->n_joints_after);
+    PUT(o, ",\"friction_after\":{\"converged\":");
+    if (sp->friction_after.converged) PUT(o, "true");
+    else PUT(o, "false");
+    PUT(o, ",");
+    kint(o, "iterations", sp->friction_after.iterations);
+    PUT(o, ",");
+    kstr(o, "method", gx_friction_method_name(sp->friction_after.method));
+    PUT(o, "},");
+    knum(o, "delta_s", sp->delta_s);
+    PUT(o, ",");
+    knum(o, "energy_before", sp->energy_before);
+    PUT(o, ",");
+    knum(o, "energy_after", sp->energy_after);
+    PUT(o, ",");
+    knum(o, "min_delta_z_before", sp->min_delta_z_before);
+    PUT(o, ",");
+    knum(o, "min_delta_z_after", sp->min_delta_z_after);
+    PUT(o, ",\"relative_pole_accelerations\":[");
+    for (size_t k = 0; k < sp->n_released; k++) {
+        if (k) PUT(o, ",");
+        PUT(o, "{");
+        kstr(o, "load", load_name(sys, sp->relative[k].load));
+        PUT(o, ",");
+        kvec(o, "linear", sp->relative[k].linear);
+        PUT(o, ",");
+        kvec(o, "angular", sp->relative[k].angular);
+        PUT(o, "}");
+    }
+    PUT(o, "]}");
+}
+
+static void warnings(out *o, const gx_solution *s)
+{
+    PUT(o, "[");
+    for (size_t k = 0; k < s->n_warnings; k++) {
+        const gx_warning *w = &s->warnings[k];
+        if (k) PUT(o, ",");
+        PUT(o, "{");
+        kstr(o, "code", w->code);
+        PUT(o, ",");
+        kstr(o, "message", w->message);
+        if (w->pointer[0]) {
+            PUT(o, ",");
+            kstr(o, "pointer", w->pointer);
+        }
+        PUT(o, "}");
+    }
+    PUT(o, "]");
+}
+
+static void diagnostics(out *o, const gx_diagnostics *d)
+{
+    PUT(o, "{");
+    kint(o, "constraint_rows", d->constraint_rows);
+    PUT(o, ",");
+    knum(o, "half_b_Ainv_b", d->half_b_Ainv_b);
+    PUT(o, ",");
+    knum(o, "half_x_A_x", d->half_x_A_x);
+    PUT(o, ",");
+    knum(o, "residual", d->residual);
+    PUT(o, ",");
+    knum(o, "constraint_violation", d->constraint_violation);
+    PUT(o, ",");
+    knum(o, "condition_estimate", d->condition_estimate);
+    PUT(o, ",");
+    knum(o, "smallest_pivot", d->smallest_pivot);
+    PUT(o, ",");
+    kstr(o, "solver", gx_solver_name(d->solver));
+    PUT(o, ",");
+    kint(o, "refinement_steps", d->refinement_steps);
+    PUT(o, "}");
+}
+
+static void matrix(out *o, const gx_solution *s)
+{
+    PUT(o, "{\"A\":[");
+    for (size_t r = 0; r < s->matrix_n; r++) {
+        if (r) PUT(o, ",");
+        PUT(o, "[");
+        for (size_t c = 0; c < s->matrix_n; c++) {
+            if (c) PUT(o, ",");
+            num(o, s->matrix_A[r * s->matrix_n + c]);
+        }
+        PUT(o, "]");
+    }
+    PUT(o, "],\"b\":[");
+    for (size_t r = 0; r < s->matrix_n; r++) {
+        if (r) PUT(o, ",");
+        num(o, s->matrix_b[r]);
+    }
+    PUT(o, "]}");
+}
+
+/* Pretty printing re-indents the compact text: one writer to keep right. */
+static int reindent(gx_buf *b, size_t from)
+{
+    size_t n = b->len - from;
+    gx_buf t = {0, 0, 0};
+    if (gx_buf_reserve(&t, n * 2)) return -1;
+    const char *s = b->data + from;
+    int depth = 0, in_str = 0, rc = 0;
+    for (size_t k = 0; k < n && !rc; k++) {
+        char c = s[k];
+        if (in_str) {
+            rc |= gx_buf_append(&t, &c, 1);
+            if (c == '\\' && k + 1 < n) rc |= gx_buf_append(&t, &s[++k], 1);
+            else if (c == '"') in_str = 0;
+            continue;
+        }
+        if (c == '"') in_str = 1;
+        if ((c == ']' || c == '}') && !(k > 0 && (s[k - 1] == '[' || s[k - 1] == '{'))) {
+            depth--;
+            rc |= gx_buf_append(&t, "\n", 1);
+            for (int d = 0; d < depth; d++) rc |= gx_buf_append(&t, "  ", 2);
+        }
+        rc |= gx_buf_append(&t, &c, 1);
+        if (c == ':') rc |= gx_buf_append(&t, " ", 1);
+        if ((c == '[' || c == '{') && !(k + 1 < n && (s[k + 1] == ']' || s[k + 1] == '}'))) depth++;
+        if (c == ',' || ((c == '[' || c == '{') && !(k + 1 < n && (s[k + 1] == ']' || s[k + 1] == '}')))) {
+            rc |= gx_buf_append(&t, "\n", 1);
+            for (int d = 0; d < depth; d++) rc |= gx_buf_append(&t, "  ", 2);
+        }
+    }
+    if (!rc) {
+        b->len = from;
+        rc = gx_buf_append(b, t.data, t.len);
+    }
+    gx_buf_free(&t);
+    return rc ? -1 : 0;
+}
+
+static int finish(out *o, size_t from, int pretty)
+{
+    if (!o->failed && pretty && reindent(o->b, from)) o->failed = 1;
+    return o->failed ? -1 : 0;
+}
+
+int gx_encode_solution(const gx_system *sys, const gx_solution *s, long index, int pretty, gx_buf *b)
+{
+    out o = {b, 0};
+    size_t from = b->len;
+    PUT(&o, "{");
+    if (index >= 0) {
+        kint(&o, "index", index);
+        PUT(&o, ",");
+    }
+    PUT(&o, "\"status\":\"ok\",\"joints\":");
+    joints(&o, sys, s->joints, s->n_joints);
+    PUT(&o, ",\"accelerations\":");
+    motion(&o, sys, &s->accelerations);
+    PUT(&o, ",\"least_constraint\":");
+    least_constraint(&o, sys, s);
+    PUT(&o, ",\"friction\":");
+    friction_report(&o, sys, s);
+    if (s->has_separation) {
+        PUT(&o, ",\"separation\":");
+        separation(&o, sys, &s->separation);
+    }
+    PUT(&o, ",\"warnings\":");
+    warnings(&o, s);
+    PUT(&o, ",\"diagnostics\":");
+    diagnostics(&o, &s->diagnostics);
+    if (s->matrix_A) {
+        PUT(&o, ",\"matrix\":");
+        matrix(&o, s);
+    }
+    PUT(&o, "}");
+    return finish(&o, from, pretty);
+}
+
+int gx_encode_error(const gx_error *err, long index, int pretty, gx_buf *b)
+{
+    out o = {b, 0};
+    size_t from = b->len;
+    PUT(&o, "{");
+    if (index >= 0) {
+        kint(&o, "index", index);
+        PUT(&o, ",");
+    }
+    PUT(&o, "\"status\":\"error\",\"error\":{");
+    kstr(&o, "code", gx_code_name(err->code));
+    PUT(&o, ",");
+    kstr(&o, "message", err->message);
+    PUT(&o, ",");
+    kstr(&o, "pointer", err->pointer);
+    PUT(&o, ",\"line\":");
+    if (err->line > 0) {
+        char t[16];
+        int n = snprintf(t, sizeof t, "%d", err->line);
+        put(&o, t, (size_t)n);
+    } else {
+        PUT(&o, "null");
+    }
+    PUT(&o, ",\"column\":");
+    if (err->column > 0) {
+        char t[16];
+        int n = snprintf(t, sizeof t, "%d", err->column);
+        put(&o, t, (size_t)n);
+    } else {
+        PUT(&o, "null");
+    }
+    PUT(&o, "}}");
+    return finish(&o, from, pretty);
+}

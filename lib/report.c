@@ -1,0 +1,348 @@
+/* Stage 6: report. The pipeline of gx_solve() — the configuration before
+   release, then after it — and what it leaves in the solution: reactions in
+   both frames, accelerations in own axes, least constraint body by body,
+   diagnostics and warnings (response-format.md). */
+#include "internal.h"
+#include "vec3.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define COND_WARN 1e12
+#define DENSE_MAX_ROWS 8192         /* 512 MiB of A: beyond, dense is refused */
+#define MATRIX_MAX_ROWS 2048        /* include_matrix returns A in full */
+
+gx_solution *gx_solution_new(void)
+{
+    gx_solution *s = calloc(1, sizeof *s);
+    if (!s) return NULL;
+    s->work_ = calloc(1, sizeof *s->work_);
+    s->warnings = calloc(16, sizeof *s->warnings);
+    if (!s->work_ || !s->warnings) {
+        gx_solution_free(s);
+        return NULL;
+    }
+    return s;
+}
+
+static void free_arrays(gx_solution *s)
+{
+    free(s->joints); free(s->accelerations.loads); free(s->delta_z_by_body);
+    free(s->separation.released); free(s->separation.accelerations_after.loads);
+    free(s->separation.joints_after); free(s->separation.relative);
+    free(s->matrix_A); free(s->matrix_b);
+    s->joints = NULL; s->accelerations.loads = NULL; s->delta_z_by_body = NULL;
+    s->separation.released = NULL; s->separation.accelerations_after.loads = NULL;
+    s->separation.joints_after = NULL; s->separation.relative = NULL;
+    s->matrix_A = s->matrix_b = NULL;
+}
+
+void gx_solution_free(gx_solution *s)
+{
+    if (!s) return;
+    free_arrays(s);
+    free(s->warnings);
+    gx_work_free(s->work_);
+    free(s->work_);
+    free(s);
+}
+
+static size_t solution_cap(const gx_solution *s) { return s->work_->cap; }
+
+static int solution_reserve(gx_solution *s, size_t n)
+{
+    int fresh = !s->joints || solution_cap(s) < n;
+    if (gx_work_reserve(s->work_, n)) return -1;
+    if (!fresh) return 0;
+    free_arrays(s);
+    s->joints = malloc(n * sizeof *s->joints);
+    s->accelerations.loads = malloc(n * sizeof *s->accelerations.loads);
+    s->delta_z_by_body = malloc((n + 1) * sizeof *s->delta_z_by_body);
+    s->separation.released = malloc(n * sizeof *s->separation.released);
+    s->separation.accelerations_after.loads = malloc(n * sizeof *s->separation.accelerations_after.loads);
+    s->separation.joints_after = malloc(n * sizeof *s->separation.joints_after);
+    s->separation.relative = malloc(n * sizeof *s->separation.relative);
+    return s->joints && s->accelerations.loads && s->delta_z_by_body && s->separation.released &&
+                   s->separation.accelerations_after.loads && s->separation.joints_after && s->separation.relative
+               ? 0
+               : -1;
+}
+
+static void warn(gx_solution *s, const char *code, const char *pointer, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+static void warn(gx_solution *s, const char *code, const char *pointer, const char *fmt, ...)
+{
+    if (s->n_warnings >= 16) return;
+    gx_warning *wn = &s->warnings[s->n_warnings++];
+    snprintf(wn->code, sizeof wn->code, "%s", code);
+    snprintf(wn->pointer, sizeof wn->pointer, "%s", pointer ? pointer : "");
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(wn->message, sizeof wn->message, fmt, ap);
+    va_end(ap);
+}
+
+static gx_friction_state channel_state(unsigned char kind)
+{
+    if (kind == GX_CH_STUCK) return GX_STATE_STICK;
+    if (kind == GX_CH_VELOCITY || kind == GX_CH_IMPENDING) return GX_STATE_SLIP;
+    return GX_STATE_NONE;
+}
+
+static size_t fill_joints(const struct gx_system *sys, const struct gx_work *w, gx_joint_result *out)
+{
+    size_t j = 0;
+    for (size_t i = 0; i < sys->n; i++) {
+        if (!w->lay.held[i]) continue;
+        const gx_load *ld = &sys->loads[i];
+        gx_joint_result *r = &out[j++];
+        double Hv[3], Hw[3];
+        r->load = i;
+        r->type = ld->type;
+        gx_reaction_split(sys, &w->lay, i, w->x, r->force, r->moment, Hv, Hw);
+        m3_mul_v(r->force_load_axes, ld->C, r->force);
+        m3_mul_v(r->moment_load_axes, ld->C, r->moment);
+        r->n_translation = ld->nv;
+        r->n_rotation = ld->nw;
+        memcpy(r->basis_translation, ld->Bv, sizeof ld->Bv);
+        memcpy(r->basis_rotation, ld->Bw, sizeof ld->Bw);
+        size_t o = w->lay.off[i];
+        for (int k = 0; k < ld->nv; k++) r->multipliers_translation[k] = w->x[o + (size_t)k];
+        for (int k = 0; k < ld->nw; k++) r->multipliers_rotation[k] = w->x[o + w->lay.ntr[i] + (size_t)k];
+        r->slide = channel_state(w->kind_v[i]);
+        r->turn = channel_state(w->kind_w[i]);
+        r->state = (r->slide == GX_STATE_STICK || r->turn == GX_STATE_STICK) ? GX_STATE_STICK
+                   : (r->slide == GX_STATE_SLIP || r->turn == GX_STATE_SLIP) ? GX_STATE_SLIP
+                                                                            : GX_STATE_NONE;
+        v3_set(r->friction_force, w->kind_v[i] == GX_CH_STUCK ? Hv : w->Pf + 3 * i);
+        v3_set(r->friction_moment, w->kind_w[i] == GX_CH_STUCK ? Hw : w->Qf + 3 * i);
+    }
+    return j;
+}
+
+static void fill_motion(const struct gx_system *sys, const double *q, gx_motion *m)
+{
+    v3_set(m->carrier.linear, q);
+    v3_set(m->carrier.angular, q + 3);
+    for (size_t i = 0; i < sys->n; i++) {
+        m3_mul_v(m->loads[i].linear, sys->loads[i].C, q + 6 * (i + 1));
+        m3_mul_v(m->loads[i].angular, sys->loads[i].C, q + 6 * (i + 1) + 3);
+    }
+}
+
+/* S = Σ ½(m V̇² + ω̇ᵀIω̇) + ω̇·(ω × Iω): the energy of accelerations (1.3). */
+double gx_energy_s(const struct gx_system *sys, const double *q)
+{
+    double S = 0;
+    for (size_t b = 0; b <= sys->n; b++) {
+        const double *d = q + 6 * b;
+        double m = b ? sys->loads[b - 1].m : sys->m0;
+        const double *I = b ? sys->loads[b - 1].I : sys->I0;
+        const double *w = b ? sys->loads[b - 1].w : sys->w0;
+        double Ia[3], Iw[3], g[3];
+        m3_mul_v(Ia, I, d + 3);
+        m3_mul_v(Iw, I, w);
+        v3_cross(g, w, Iw);
+        S += 0.5 * (m * v3_dot(d, d) + v3_dot(d + 3, Ia)) + v3_dot(d + 3, g);
+    }
+    return S;
+}
+
+/* ½ bᵀx, ½ xᵀAx, ‖Ax − b‖/‖b‖ and max |J q̈ + c| of the state in w. */
+static void fill_diagnostics(const struct gx_system *sys, struct gx_work *w, gx_diagnostics *d)
+{
+    gx_layout *L = &w->lay;
+    size_t n = L->n_rows;
+    gx_apply_pole_forces(sys, L, w->x, NULL, NULL, 0, w->dq);
+    gx_rows_of(sys, L, w->dq, 0, w->tmp);        /* A x */
+    gx_rows_of(sys, L, w->q, 1, w->tmp2);        /* J q̈ + c */
+    double bx = 0, xax = 0, res = 0, bn = 0, viol = 0;
+    for (size_t r = 0; r < n; r++) {
+        bx += w->b[r] * w->x[r];
+        xax += w->x[r] * w->tmp[r];
+        res += (w->tmp[r] - w->b[r]) * (w->tmp[r] - w->b[r]);
+        bn += w->b[r] * w->b[r];
+        if (fabs(w->tmp2[r]) > viol) viol = fabs(w->tmp2[r]);
+    }
+    d->constraint_rows = (int)n;
+    d->half_b_Ainv_b = 0.5 * bx;
+    d->half_x_A_x = 0.5 * xax;
+    d->residual = bn > 0 ? sqrt(res / bn) : sqrt(res);
+    d->constraint_violation = viol;
+    d->condition_estimate = w->cond;
+    d->smallest_pivot = n ? w->fac.min_pivot : 0.0;
+    d->solver = w->solver;
+    d->refinement_steps = w->refinement_steps;
+}
+
+static void fill_friction(const struct gx_system *sys, const struct gx_work *w, const gx_config_result *cr,
+                          gx_friction_report *f)
+{
+    f->active = 0;
+    for (size_t i = 0; i < sys->n; i++) f->active |= w->lay.held[i] && sys->loads[i].has_friction;
+    f->converged = cr->converged;
+    f->method = cr->method;
+    f->iterations = cr->iterations;
+    f->rounds = cr->rounds;
+    f->n_history = f->active && w->record ? w->n_iter : 0;
+    f->history = f->n_history ? w->iters : NULL;
+}
+
+static void config_warnings(gx_solution *s, const gx_config_result *cr, double cond, const char *when)
+{
+    if (cr->warn_cycle)
+        warn(s, "stick_slip_cycle", "/options/friction",
+             "%sstick/slip states did not settle in 20 rounds; the last solution is returned", when);
+    if (cr->warn_inconsistent)
+        warn(s, "friction_inconsistent", "/options/friction",
+             "%sno consistent friction solution: neither iteration converged (Painleve regime)", when);
+    else if (cr->warn_not_converged)
+        warn(s, "friction_not_converged", "/options/friction",
+             "%sfriction iteration stopped after %d iterations without reaching the tolerance", when, cr->iterations);
+    if (cr->warn_indeterminate)
+        warn(s, "friction_indeterminate", "/options/friction",
+             "%splain iteration diverges here but the accelerated method converged: another consistent "
+             "solution may exist (Painleve regime)", when);
+    if (cond > COND_WARN)
+        warn(s, "ill_conditioned", "", "%scondition estimate %.3g exceeds 1e12: expect fewer correct digits",
+             when, cond);
+}
+
+/* options.solver "auto": the structured solve is the faster one from a single
+   load up (make bench measures the ratio at every size), so auto is it. */
+static gx_solver_kind pick_solver(const struct gx_system *sys)
+{
+    return sys->opt.solver == GX_SOLVER_DENSE ? GX_SOLVER_DENSE : GX_SOLVER_STRUCTURED;
+}
+
+static int include_matrix(const struct gx_system *sys, gx_solution *s)
+{
+    struct gx_work *w = s->work_;
+    size_t n = w->lay.n_rows;
+    s->matrix_n = n;
+    s->matrix_A = malloc((n > 0 ? n * n : 1) * sizeof *s->matrix_A);
+    s->matrix_b = malloc((n ? n : 1) * sizeof *s->matrix_b);
+    double *hbuf = malloc((n > 0 ? 12 * n : 1) * sizeof *hbuf);
+    if (!s->matrix_A || !s->matrix_b || !hbuf) { free(hbuf); return -1; }
+    gx_form_dense(sys, &w->lay, s->matrix_A, hbuf);
+    free(hbuf);
+    memcpy(s->matrix_b, w->b, n * sizeof *w->b);
+    return 0;
+}
+
+static int separation(const struct gx_system *sys, gx_solution *s, gx_error *err)
+{
+    struct gx_work *w = s->work_;
+    gx_separation *sp = &s->separation;
+    memcpy(w->q_before, w->q, 6 * (sys->n + 1) * sizeof *w->q);
+    sp->energy_before = gx_energy_s(sys, w->q_before);
+    sp->min_delta_z_before = s->min_delta_z;
+    sp->n_released = 0;
+    for (size_t i = 0; i < sys->n; i++) {
+        w->held[i] = !sys->released[i];
+        if (sys->released[i]) sp->released[sp->n_released++] = i;
+    }
+    gx_config_result cr;
+    w->record = 0;
+    if (gx_solve_config(sys, w, w->held, &cr, err)) return -1;
+    sp->n_joints_after = fill_joints(sys, w, sp->joints_after);
+    fill_motion(sys, w->q, &sp->accelerations_after);
+    fill_friction(sys, w, &cr, &sp->friction_after);
+    sp->min_delta_z_after = gx_min_delta_z(sys, w, NULL);
+    sp->energy_after = gx_energy_s(sys, w->q);
+    double ds = 0;
+    for (size_t b = 0; b <= sys->n; b++) {
+        double d[6];
+        for (int k = 0; k < 6; k++) d[k] = w->q[6 * b + k] - w->q_before[6 * b + k];
+        double m = b ? sys->loads[b - 1].m : sys->m0;
+        const double *I = b ? sys->loads[b - 1].I : sys->I0;
+        double Id[3];
+        m3_mul_v(Id, I, d + 3);
+        ds += 0.5 * (m * v3_dot(d, d) + v3_dot(d + 3, Id));
+    }
+    sp->delta_s = ds;
+    for (size_t k = 0; k < sp->n_released; k++) {
+        sp->relative[k].load = sp->released[k];
+        gx_rel_acc(sys, sp->released[k], w->q, 1, sp->relative[k].linear, sp->relative[k].angular);
+    }
+    config_warnings(s, &cr, w->cond, "after release: ");
+    return 0;
+}
+
+static size_t base_rows(const struct gx_system *sys)
+{
+    size_t r = 0;
+    for (size_t i = 0; i < sys->n; i++) r += (size_t)(sys->loads[i].nv + sys->loads[i].nw);
+    return r;
+}
+
+/* Every number the solution reports must be finite (response-format.md). */
+static int all_finite(const struct gx_system *sys, const gx_solution *s)
+{
+    double acc = s->min_delta_z + s->diagnostics.half_b_Ainv_b + s->diagnostics.half_x_A_x +
+                 s->diagnostics.residual + s->diagnostics.constraint_violation;
+    for (size_t j = 0; j < s->n_joints; j++)
+        for (int k = 0; k < 3; k++)
+            acc += s->joints[j].force[k] + s->joints[j].moment[k] + s->joints[j].friction_force[k] +
+                   s->joints[j].friction_moment[k];
+    const double *q = s->work_->q;
+    for (size_t k = 0; k < 6 * (sys->n + 1); k++) acc += q[k];
+    return isfinite(acc);
+}
+
+gx_code gx_solve(const gx_system *sys, gx_solution *s, gx_error *err)
+{
+    gx_error local;
+    if (!err) err = &local;
+    gx_error_clear(err);
+    if (!sys || !s) { gx_fail(err, GX_INTERNAL, "", "no system or solution"); return err->code; }
+    if (solution_reserve(s, sys->n)) { gx_fail(err, GX_INTERNAL, "", "out of memory"); return err->code; }
+    struct gx_work *w = s->work_;
+    s->n_warnings = 0;
+    s->has_separation = 0;
+    s->matrix_n = 0;
+    free(s->matrix_A); free(s->matrix_b);
+    s->matrix_A = s->matrix_b = NULL;
+    size_t rows = base_rows(sys);
+    w->solver = pick_solver(sys);
+    w->refinement_steps = 0;
+    if (w->solver == GX_SOLVER_DENSE && 6 * sys->n > DENSE_MAX_ROWS && rows > DENSE_MAX_ROWS / 2) {
+        gx_fail(err, GX_TOO_LARGE, "/options/solver",
+                "the dense solver is limited to %d constraint rows (this system has %zu or more): use \"structured\"",
+                DENSE_MAX_ROWS / 2, rows);
+        return err->code;
+    }
+    if (sys->opt.include_matrix && 6 * sys->n > MATRIX_MAX_ROWS) {
+        gx_fail(err, GX_TOO_LARGE, "/options/include_matrix",
+                "include_matrix is limited to systems of at most %d loads", MATRIX_MAX_ROWS / 6);
+        return err->code;
+    }
+    memset(w->held, 1, sys->n);
+    gx_config_result cr;
+    w->record = 1;
+    if (gx_solve_config(sys, w, w->held, &cr, err)) return err->code;
+    s->n_joints = fill_joints(sys, w, s->joints);
+    fill_motion(sys, w->q, &s->accelerations);
+    s->min_delta_z = gx_min_delta_z(sys, w, s->delta_z_by_body);
+    fill_diagnostics(sys, w, &s->diagnostics);
+    fill_friction(sys, w, &cr, &s->friction);
+    config_warnings(s, &cr, w->cond, "");
+    if (sys->opt.include_matrix && include_matrix(sys, s)) {
+        gx_fail(err, GX_INTERNAL, "", "out of memory");
+        return err->code;
+    }
+    if (!all_finite(sys, s)) {
+        gx_fail(err, GX_ILL_CONDITIONED, "",
+                "the solution is not representable in double precision (condition estimate %.3g)", w->cond);
+        return err->code;
+    }
+    if (sys->n_released) {
+        if (separation(sys, s, err)) return err->code;
+        s->has_separation = 1;
+    }
+    return GX_OK;
+}
