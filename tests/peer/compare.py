@@ -92,8 +92,9 @@ def compare_state(got, ref, jkey, akey, where):
     return worst
 
 
-def rel(a, b):
-    return abs(a - b) / max(abs(b), 1e-300) if a != b else 0.0
+def rel(a, b, scale=0.0):
+    """|a − b| relative to max(|b|, scale) (scale: for quantities that may vanish)."""
+    return abs(a - b) / max(abs(b), scale, 1e-300) if a != b else 0.0
 
 
 def compare(got, ref):
@@ -114,8 +115,8 @@ def compare(got, ref):
             for k in ("linear", "angular"):
                 worst = max(worst, (diff(gr[name][k], r[k]) / A, f"after release: relative pole acceleration ({k}) of {name}"))
         for k in ("delta_s", "energy_before", "energy_after", "min_delta_z_after"):
-            if k in gs and k in rs:
-                info[k] = rel(gs[k], rs[k])
+            if k in gs and k in rs:  # relative to ΔZ before (≥ ΔS, ΔZ after)
+                info[k] = rel(gs[k], rs[k], abs(rs.get("min_delta_z_before", 0.0)))
     return worst, info
 
 
@@ -126,12 +127,16 @@ def main():
     ap.add_argument("--reference", choices=("gaussrx", "expected", "kkt"), default="gaussrx")
     ap.add_argument("--tol", type=float, default=1e-9)
     ap.add_argument("--verbose", "-v", action="store_true")
-    ap.add_argument("requests", nargs="+", help="request files, or directories of them (*.json but index.json)")
+    ap.add_argument("requests", nargs="+", help="request files, or directories of them (*.request.json if any, else *.json but index.json)")
     a = ap.parse_args()
     paths = []
     for p in a.requests:
         if os.path.isdir(p):
-            paths += sorted(os.path.join(p, f) for f in os.listdir(p) if f.endswith(".json") and f != "index.json")
+            names = sorted(os.listdir(p))
+            reqs = [f for f in names if f.endswith(".request.json")]  # a fixture directory
+            if not reqs:
+                reqs = [f for f in names if f.endswith(".json") and f != "index.json"]
+            paths += [os.path.join(p, f) for f in reqs]
         else:
             paths.append(p)
 
