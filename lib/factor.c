@@ -102,9 +102,10 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx
         const gx_load *ld = &sys->loads[i];
         double *D = F->Ld + 36 * i;
         gx_load_rows(sys, L, i, g, h);
+        for (int a = 0; a < n; a++)
+            for (int b = 0; b <= a; b++) D[6 * a + b] = D[6 * b + a] = gx_wdot(ld->inv_m, ld->invI, g[a], g[b]);
         for (int a = 0; a < n; a++) {
             double row = 0.0, wh[6];
-            for (int b = 0; b <= a; b++) D[6 * a + b] = D[6 * b + a] = gx_wdot(ld->inv_m, ld->invI, g[a], g[b]);
             for (int b = 0; b < n; b++) row += fabs(D[6 * a + b]);
             v3_scale(wh, sys->inv_m0, h[a]);
             m3_mul_v(wh + 3, sys->invI0, h[a] + 3);
