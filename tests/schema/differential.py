@@ -263,6 +263,25 @@ def raw_mutants(base_name, doc):
     return out
 
 
+def catalogue_mutants():
+    """The hand-written cases of check_schemas.py (broken and valid requests)
+    as mutants too: the daemon must see them the way the schema does."""
+    import check_schemas as cs
+    out, cache = [], {}
+    for what, base, edits in cs.INVALID_REQUESTS + cs.VALID_REQUESTS:
+        try:
+            doc = cache.get(base) or cache.setdefault(base, cs.fixture(base))
+            mutant = cs.apply(doc, edits)
+        except (OSError, ValueError, KeyError, IndexError, TypeError):
+            continue
+        if sl.has_nonfinite(mutant):
+            text = json.dumps(mutant).replace("-Infinity", "-1e999").replace("Infinity", "1e999")
+            out.append(Mutant("fixtures/%s.request.json" % base, "catalogue: " + what, text=text))
+        else:
+            out.append(Mutant("fixtures/%s.request.json" % base, "catalogue: " + what, mutant))
+    return out
+
+
 def short(v, n=60):
     s = json.dumps(v, allow_nan=True)
     return s if len(s) <= n else s[:n - 3] + "..."
@@ -287,6 +306,7 @@ def build_mutants(bases, seed, per_base, enums):
             made += 1
     if bases:
         out.extend(raw_mutants(*bases[0]))
+    out.extend(catalogue_mutants())
     for i, m in enumerate(out):
         m.id = i
     return out
