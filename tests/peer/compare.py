@@ -192,7 +192,9 @@ def main():
         print(f"skipped {path}: {reason}")
     if worst[1] is not None:
         print(f"worst: {worst[0]:.3e} in {worst[1]} ({worst[2]}); tolerance {a.tol:g}, reference {a.reference}")
-    print(f"{passed} passed, {failed} failed" + (f", {len(skipped)} skipped" if skipped else ""))
+    if skipped:
+        print(f"{len(skipped)} skipped (reasons above)")
+    print(f"{passed} passed, {failed} failed")
     return 1 if failed or not passed else 0
 
 
