@@ -503,6 +503,11 @@ def judge_batch(m, schemas):
     got = "ok" if item.get("status") == "ok" else (item.get("error") or {}).get("code")
     if single != got:
         return "batch item says %r where the single request said %r" % (got, single)
+    if got != "ok" and isinstance(m.body, dict):
+        p_single = (m.body.get("error") or {}).get("pointer")
+        p_batch = (item.get("error") or {}).get("pointer")
+        if p_single != p_batch:
+            return "batch item points at %r where the single request pointed at %r" % (p_batch, p_single)
     return None
 
 
