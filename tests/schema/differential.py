@@ -557,7 +557,12 @@ def main(argv=None):
     daemon = None
     try:
         if args.start:
-            daemon = Daemon(args.start)
+            try:
+                daemon = Daemon(args.start)
+            except (OSError, RuntimeError) as e:
+                print("cannot start %s: %s" % (args.start, e))
+                print("0 passed, 1 failed")
+                return 1
             base_url = "http://127.0.0.1:%d" % daemon.port
             print("started %s on port %d" % (args.start, daemon.port))
         else:
