@@ -102,8 +102,9 @@ struct gx_work {
     /* history of the last round */
     int record;
     size_t n_iter, cap_iter;
+    size_t hist_n;              /* joints per iteration hist was sized for */
     gx_iteration *iters;
-    gx_history_joint *hist;     /* cap_iter × n */
+    gx_history_joint *hist;     /* cap_iter × hist_n */
 };
 
 /* error.c */

@@ -94,18 +94,25 @@ double gx_min_delta_z(const struct gx_system *sys, struct gx_work *w, double *by
     return total;
 }
 
+/* Room for iteration k: cap_iter iterations of hist_n joints each. It grows
+   with the iterations and with the joints (a larger system solved later within
+   the work's capacity). A realloc moves the rows, so the iterations already
+   recorded in this round are pointed at their new place. */
 static int history_reserve(const struct gx_system *sys, struct gx_work *w, size_t k)
 {
-    if (k < w->cap_iter) return 0;
-    size_t cap = w->cap_iter ? 2 * w->cap_iter : 8;
+    size_t n = sys->n ? sys->n : 1;
+    if (k < w->cap_iter && n <= w->hist_n) return 0;
+    size_t cap = w->cap_iter ? w->cap_iter : 8;
     while (cap <= k) cap *= 2;
     gx_iteration *it = realloc(w->iters, cap * sizeof *it);
     if (!it) return -1;
     w->iters = it;
-    gx_history_joint *h = realloc(w->hist, cap * (sys->n ? sys->n : 1) * sizeof *h);
+    gx_history_joint *h = realloc(w->hist, cap * n * sizeof *h);
     if (!h) return -1;
     w->hist = h;
     w->cap_iter = cap;
+    w->hist_n = n;
+    for (size_t j = 0; j < k; j++) w->iters[j].joints = w->hist + j * sys->n;
     return 0;
 }
 

@@ -42,6 +42,6 @@ void gx_work_free(struct gx_work *w)
     free(w->held); free(w->x); free(w->b); free(w->r); free(w->tmp); free(w->tmp2); free(w->hbuf);
     free(w->q); free(w->af); free(w->dq); free(w->q_before); free(w->Pf); free(w->Qf);
     free(w->dir_v); free(w->dir_w); free(w->kind_v); free(w->kind_w); free(w->N);
-    free(w->xs); free(w->xs_prev); free(w->aa); free(w->iters); free(w->hist);
+    free(w->xs); free(w->xs_prev); free(w->aa); free(w->fidx); free(w->iters); free(w->hist);
     memset(w, 0, sizeof *w);
 }
