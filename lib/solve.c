@@ -50,12 +50,19 @@ int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w)
     for (size_t r = 0; r < n; r++) w->x[r] = w->b[r] = -w->b[r];
     gx_factor_solve(&w->fac, sys, L, w->x);
     gx_apply_pole_forces(sys, L, w->x, w->Pf, w->Qf, 1, w->q);
-    if (w->cond < 1e6 || n == 0) return 0;
+    if (n == 0) return 0;
+    /* The residual is looked at whatever the condition estimate: the structured
+       (Woodbury) route is not backward stable, and at estimates of only 1e3–1e5
+       its residual can be 1e3 times rounding. Below 1e6, refine only when the
+       residual exceeds 1e-14 ‖b‖. */
+    double bn = 0;
+    for (size_t r = 0; r < n; r++) bn += w->b[r] * w->b[r];
     double prev = INFINITY;
     for (int step = 0; step < 3; step++) {
         gx_rows_of(sys, L, w->q, 1, w->r);
         double rn = 0;
         for (size_t r = 0; r < n; r++) { w->r[r] = -w->r[r]; rn += w->r[r] * w->r[r]; }
+        if (step == 0 && w->cond < 1e6 && rn <= 1e-28 * bn) break;
         if (!(rn < prev * 0.25) || rn == 0) break;
         prev = rn;
         gx_factor_solve(&w->fac, sys, L, w->r);
