@@ -62,7 +62,7 @@ $(BUILD)/tests/%: tests/unit/%.c $(UNIT_HELPERS) $(wildcard tests/unit/*.h) $(BU
 unit: $(UNIT_BIN)
 	@set -e; for t in $(UNIT_BIN); do echo "== $$t"; ./$$t; done
 
-test: deps all unit integration
+test: deps all unit integration schema-test
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/include $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/gaussrx/schemas
@@ -79,6 +79,14 @@ sanitize:
 	$(MAKE) BUILD=build-san OPT="-O1 -g -fno-omit-frame-pointer" \
 	  EXTRA_CFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined" \
 	  LDFLAGS="-fsanitize=address,undefined" all unit integration
+
+# Benchmarks (never in make test): the solver table and the daemon under wrk.
+$(BUILD)/bench: bench/bench.c $(BUILD)/libgaussrx.a
+	$(CC) $(STD) -D_GNU_SOURCE $(WARN) -O2 -g -Iinclude -o $@ $< $(BUILD)/libgaussrx.a $(LDFLAGS) $(LDLIBS)
+
+bench: all $(BUILD)/bench
+	./$(BUILD)/bench $(BENCH_ARGS)
+	@if [ -x bench/http.sh ]; then bench/http.sh $(BUILD)/gaussrxd; fi
 
 clean:
 	rm -rf build build-san build-fuzz

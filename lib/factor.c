@@ -14,6 +14,8 @@
 #include "vec3.h"
 
 #include <float.h>
+
+#define COND_SHARPEN 1e6
 #include <stdio.h>
 #include <lapacke.h>
 #include <stdlib.h>
@@ -57,6 +59,19 @@ static void bwd_small(const double *l, int n, int ld, double *x)
     }
 }
 
+/* trace(D⁻¹) = ‖L⁻¹‖_F² from the Cholesky factor: it bounds ‖D⁻¹‖₂. */
+static double inv_trace(const double *l, int n)
+{
+    double t = 0;
+    for (int c = 0; c < n; c++) {
+        double col[6] = {0, 0, 0, 0, 0, 0};
+        col[c] = 1.0;
+        fwd_small(l, n, 6, col);
+        for (int k = c; k < n; k++) t += col[k] * col[k];
+    }
+    return t;
+}
+
 static int grow(double **p, size_t *cap, size_t need)
 {
     if (*cap >= need) return 0;
@@ -94,7 +109,7 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx
     for (int k = 0; k < 3; k++) F->K[7 * k] = sys->m0;
     for (int a = 0; a < 3; a++)
         for (int b = 0; b < 3; b++) F->K[6 * (3 + a) + 3 + b] = sys->I0[3 * a + b];
-    double anorm = 0.0, minp = INFINITY;
+    double anorm = 0.0, minp = INFINITY, dinv = 0.0;
     double g[6][6], h[6][6], z[6][6];
     for (size_t i = 0; i < sys->n; i++) {
         int n = lay_rows(L, i);
@@ -113,6 +128,10 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx
             if (row > anorm) anorm = row;
         }
         int bad = chol_small(D, n, 6, &minp);
+        if (!bad) {
+            double tr = inv_trace(D, n);
+            if (tr > dinv) dinv = tr;
+        }
         if (bad) {
             char p[64];
             snprintf(p, sizeof p, "/loads/%zu/joint", i);
@@ -141,6 +160,7 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx
         return -1;
     }
     F->anorm = anorm;
+    F->dinv_bound = dinv;
     F->min_pivot = minp;
     return 0;
 }
@@ -285,7 +305,15 @@ double gx_condition_estimate(gx_factor *F, const struct gx_system *sys, const gx
 {
     if (L->n_rows == 0) return F->cond = 1.0;
     if (F->kind == GX_SOLVER_DENSE) return F->cond;
-    F->cond = F->anorm * inv_norm1_hager(F, sys, L, tmp, tmp2);
+    /* A ⪰ D (the carrier's term is positive semidefinite), so ‖A⁻¹‖₂ ≤ max trace(D_i⁻¹):
+       with the row-sum bound of ‖A‖ an upper bound of the condition, O(L) and
+       nearly free. It overshoots when the carrier is light next to its loads;
+       where it is large enough to matter, Hager's estimate (a few solves) sharpens it. */
+    F->cond = F->anorm * F->dinv_bound;
+    if (F->cond > COND_SHARPEN) {
+        double hager = F->anorm * inv_norm1_hager(F, sys, L, tmp, tmp2);
+        if (hager < F->cond) F->cond = hager;
+    }
     return F->cond;
 }
 

@@ -66,6 +66,7 @@ typedef struct gx_factor {
     /* dense */
     double *A;                  /* n×n, row-major; lower triangle holds the factor */
     double anorm, rcond, min_pivot, cond;
+    double dinv_bound;          /* structured: max_i trace(D_i⁻¹) */
     size_t cap_Ld, cap_A;
 } gx_factor;
 

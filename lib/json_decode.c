@@ -4,6 +4,7 @@
 #include "internal.h"
 
 #include <jansson.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,11 +31,17 @@ static size_t push_key(dec *d, const char *key)
     return saved;
 }
 
+/* Indices are written by hand: every vector element pushes one. */
 static size_t push_index(dec *d, size_t i)
 {
     size_t saved = d->len;
-    int n = snprintf(d->ptr + d->len, sizeof d->ptr - d->len, "/%zu", i);
-    if (n > 0) d->len += (size_t)n < sizeof d->ptr - d->len ? (size_t)n : sizeof d->ptr - d->len - 1;
+    char tmp[24];
+    int n = 0;
+    do { tmp[n++] = (char)('0' + i % 10); i /= 10; } while (i);
+    if (d->len + (size_t)n + 2 > sizeof d->ptr) return saved;
+    d->ptr[d->len++] = '/';
+    while (n) d->ptr[d->len++] = tmp[--n];
+    d->ptr[d->len] = '\0';
     return saved;
 }
 
@@ -330,8 +337,9 @@ static int get_friction_options(dec *d, json_t *v, gx_options *o)
     }
     if ((x = json_object_get(v, "max_iterations"))) {
         s = push_key(d, "max_iterations");
-        if (!json_is_integer(x)) return fail(d, "must be an integer");
-        json_int_t it = json_integer_value(x);
+        /* JSON has one number type: 100.0 is the integer 100, as JSON Schema reads it */
+        double it = json_is_number(x) ? json_number_value(x) : 0.5;
+        if (!json_is_number(x) || it != floor(it)) return fail(d, "must be an integer");
         if (it < 1 || it > 10000) return fail(d, "must be 1 to 10000");
         o->friction_max_iterations = (int)it;
         pop(d, s);
@@ -453,7 +461,8 @@ static gx_system *decode_tree(json_t *root, const gx_limits *lim, gx_error *err)
 static json_t *parse(const char *json, size_t len, gx_error *err)
 {
     json_error_t je;
-    json_t *root = json_loadb(json, len, JSON_REJECT_DUPLICATES, &je);
+    /* any JSON value parses: a bare string is a schema error (422), not malformed JSON */
+    json_t *root = json_loadb(json, len, JSON_REJECT_DUPLICATES | JSON_DECODE_ANY, &je);
     if (!root) {
         gx_fail(err, GX_MALFORMED_JSON, "", "%s", je.text);
         if (err) { err->line = je.line > 0 ? je.line : 1; err->column = je.column > 0 ? je.column : 1; }

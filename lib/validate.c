@@ -49,33 +49,31 @@ int gx_sym_eig3(const double *A, double *ev)
     return 0;
 }
 
-static int check_finite_body(const gx_body_def *b, const char *at, gx_error *err)
+#define AT(field) (snprintf(p, sizeof p, "%s" field, at), p)
+
+static int nonfinite(gx_error *err, const char *p)
 {
-    char p[GX_POINTER_MAX];
-    if (!isfinite(b->mass)) { snprintf(p, sizeof p, "%s/mass", at); goto bad; }
-    if (!all_finite(&b->inertia[0][0], 9)) { snprintf(p, sizeof p, "%s/inertia", at); goto bad; }
-    if (b->has_angular_velocity && !all_finite(b->angular_velocity, 3)) {
-        snprintf(p, sizeof p, "%s/angular_velocity", at);
-        goto bad;
-    }
-    if (b->motion == GX_MOTION_ACTIVE && !(all_finite(b->force, 3) && all_finite(b->moment, 3))) {
-        snprintf(p, sizeof p, "%s/active", at);
-        goto bad;
-    }
-    if (b->motion == GX_MOTION_FREE_ACCELERATION && !(all_finite(b->linear, 3) && all_finite(b->angular, 3))) {
-        snprintf(p, sizeof p, "%s/free_acceleration", at);
-        goto bad;
-    }
-    return 0;
-bad:
     gx_fail(err, GX_INVALID_REQUEST, p, "%s: numbers must be finite", p);
     return -1;
 }
 
+static int check_finite_body(const gx_body_def *b, const char *at, gx_error *err)
+{
+    char p[GX_POINTER_MAX];
+    if (!isfinite(b->mass)) return nonfinite(err, AT("/mass"));
+    if (!all_finite(&b->inertia[0][0], 9)) return nonfinite(err, AT("/inertia"));
+    if (b->has_angular_velocity && !all_finite(b->angular_velocity, 3)) return nonfinite(err, AT("/angular_velocity"));
+    if (b->motion == GX_MOTION_ACTIVE && !(all_finite(b->force, 3) && all_finite(b->moment, 3)))
+        return nonfinite(err, AT("/active"));
+    if (b->motion == GX_MOTION_FREE_ACCELERATION && !(all_finite(b->linear, 3) && all_finite(b->angular, 3)))
+        return nonfinite(err, AT("/free_acceleration"));
+    return 0;
+}
+
+
 static int check_inertia(const double (*I)[3], const char *at, gx_error *err)
 {
     char p[GX_POINTER_MAX];
-    snprintf(p, sizeof p, "%s/inertia", at);
     double big = 0.0;
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
@@ -83,6 +81,7 @@ static int check_inertia(const double (*I)[3], const char *at, gx_error *err)
     for (int i = 0; i < 3; i++)
         for (int j = i + 1; j < 3; j++)
             if (fabs(I[i][j] - I[j][i]) > SYMMETRY_RTOL * big) {
+                AT("/inertia");
                 gx_fail(err, GX_INVALID_PHYSICS, p, "%s is not symmetric (element [%d][%d] %.17g vs [%d][%d] %.17g)",
                         p, i, j, I[i][j], j, i, I[j][i]);
                 return -1;
@@ -92,6 +91,7 @@ static int check_inertia(const double (*I)[3], const char *at, gx_error *err)
         for (int j = 0; j < 3; j++) S[3 * i + j] = 0.5 * (I[i][j] + I[j][i]);
     gx_sym_eig3(S, ev);
     if (!(ev[2] > 0.0) || !(ev[0] > PD_RATIO * ev[2])) {
+        AT("/inertia");
         gx_fail(err, GX_INVALID_PHYSICS, p,
                 "%s is not positive definite (eigenvalues %.6g, %.6g, %.6g; the smallest must exceed 1e-12 x the largest)",
                 p, ev[0], ev[1], ev[2]);
@@ -112,13 +112,13 @@ static int check_body(const gx_body_def *b, const char *at, gx_error *err)
     return check_inertia(b->inertia, at, err);
 }
 
+/* Pointers are formatted only on failure: validation runs on every request. */
 static int check_orientation(const gx_load_def *ld, const char *at, gx_error *err)
 {
     char p[GX_POINTER_MAX];
-    snprintf(p, sizeof p, "%s/orientation", at);
     if (ld->orientation_kind == GX_ORIENTATION_MATRIX) {
         const double *C = &ld->orientation[0][0];
-        if (!all_finite(C, 9)) goto nonfinite;
+        if (!all_finite(C, 9)) return nonfinite(err, AT("/orientation"));
         double e2 = 0.0;
         for (int i = 0; i < 3; i++)
             for (int j = 0; j < 3; j++) {
@@ -126,27 +126,26 @@ static int check_orientation(const gx_load_def *ld, const char *at, gx_error *er
                 e2 += s * s;
             }
         if (sqrt(e2) > ROTATION_TOL) {
-            gx_fail(err, GX_INVALID_PHYSICS, p, "%s is not orthonormal (||C C^T - E|| = %.3g > 1e-6)", p, sqrt(e2));
+            gx_fail(err, GX_INVALID_PHYSICS, AT("/orientation"), "%s is not orthonormal (||C C^T - E|| = %.3g > 1e-6)",
+                    p, sqrt(e2));
             return -1;
         }
         if (!(m3_det(C) > 0.0)) {
-            gx_fail(err, GX_INVALID_PHYSICS, p, "%s is not a proper rotation (det = %.6g)", p, m3_det(C));
+            gx_fail(err, GX_INVALID_PHYSICS, AT("/orientation"), "%s is not a proper rotation (det = %.6g)", p,
+                    m3_det(C));
             return -1;
         }
     } else if (ld->orientation_kind == GX_ORIENTATION_QUATERNION) {
         const double *q = ld->quaternion;
-        snprintf(p, sizeof p, "%s/orientation/quaternion", at);
-        if (!all_finite(q, 4)) goto nonfinite;
+        if (!all_finite(q, 4)) return nonfinite(err, AT("/orientation/quaternion"));
         double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
         if (fabs(n - 1.0) > ROTATION_TOL) {
-            gx_fail(err, GX_INVALID_PHYSICS, p, "%s must have unit norm to 1e-6 (norm %.17g)", p, n);
+            gx_fail(err, GX_INVALID_PHYSICS, AT("/orientation/quaternion"), "%s must have unit norm to 1e-6 (norm %.17g)",
+                    p, n);
             return -1;
         }
     }
     return 0;
-nonfinite:
-    gx_fail(err, GX_INVALID_REQUEST, p, "%s: numbers must be finite", p);
-    return -1;
 }
 
 static int check_directions(const double (*d)[3], int n, const char *p, gx_error *err)
@@ -185,59 +184,42 @@ static int check_joint(const gx_joint_def *j, const char *at, gx_error *err)
 {
     char p[GX_POINTER_MAX];
     if ((unsigned)j->type >= GX_JOINT_TYPE_COUNT) {
-        snprintf(p, sizeof p, "%s/joint/type", at);
-        gx_fail(err, GX_INVALID_REQUEST, p, "%s: unknown joint type", p);
+        gx_fail(err, GX_INVALID_REQUEST, AT("/joint/type"), "%s: unknown joint type", p);
         return -1;
     }
-    snprintf(p, sizeof p, "%s/joint/pole", at);
-    if (!all_finite(j->pole_load, 3) || !all_finite(j->pole_carrier, 3)) {
-        gx_fail(err, GX_INVALID_REQUEST, p, "%s: numbers must be finite", p);
-        return -1;
-    }
-    snprintf(p, sizeof p, "%s/joint/relative_velocity", at);
-    if (!all_finite(j->relative_velocity, 3)) {
-        gx_fail(err, GX_INVALID_REQUEST, p, "%s: numbers must be finite", p);
-        return -1;
-    }
+    if (!all_finite(j->pole_load, 3) || !all_finite(j->pole_carrier, 3)) return nonfinite(err, AT("/joint/pole"));
+    if (!all_finite(j->relative_velocity, 3)) return nonfinite(err, AT("/joint/relative_velocity"));
     int needs_axis = j->type == GX_JOINT_REVOLUTE || j->type == GX_JOINT_PRISMATIC ||
                      j->type == GX_JOINT_CYLINDRICAL || j->type == GX_JOINT_PLANAR;
     if (needs_axis) {
-        snprintf(p, sizeof p, "%s/joint/axis", at);
         if (!j->has_axis) {
-            snprintf(p, sizeof p, "%s/joint", at);
-            gx_fail(err, GX_INVALID_REQUEST, p, "%s: a %s joint requires \"axis\"", p, gx_joint_type_name(j->type));
+            gx_fail(err, GX_INVALID_REQUEST, AT("/joint"), "%s: a %s joint requires \"axis\"", p,
+                    gx_joint_type_name(j->type));
             return -1;
         }
-        if (!all_finite(j->axis, 3)) {
-            gx_fail(err, GX_INVALID_REQUEST, p, "%s: numbers must be finite", p);
-            return -1;
-        }
+        if (!all_finite(j->axis, 3)) return nonfinite(err, AT("/joint/axis"));
         if (!(v3_norm(j->axis) > AXIS_MIN)) {
-            gx_fail(err, GX_INVALID_PHYSICS, p, "%s must be nonzero", p);
+            gx_fail(err, GX_INVALID_PHYSICS, AT("/joint/axis"), "%s must be nonzero", p);
             return -1;
         }
     }
     if (j->type == GX_JOINT_CUSTOM) {
-        snprintf(p, sizeof p, "%s/joint/constrained", at);
         if (j->n_translation < 0 || j->n_translation > 3 || j->n_rotation < 0 || j->n_rotation > 3 ||
             j->n_translation + j->n_rotation == 0) {
-            gx_fail(err, GX_INVALID_REQUEST, p, "%s: 0 to 3 directions each, at least one in all", p);
+            gx_fail(err, GX_INVALID_REQUEST, AT("/joint/constrained"), "%s: 0 to 3 directions each, at least one in all",
+                    p);
             return -1;
         }
-        snprintf(p, sizeof p, "%s/joint/constrained/translation", at);
-        if (check_directions(j->translation, j->n_translation, p, err)) return -1;
-        snprintf(p, sizeof p, "%s/joint/constrained/rotation", at);
-        if (check_directions(j->rotation, j->n_rotation, p, err)) return -1;
+        if (check_directions(j->translation, j->n_translation, AT("/joint/constrained/translation"), err)) return -1;
+        if (check_directions(j->rotation, j->n_rotation, AT("/joint/constrained/rotation"), err)) return -1;
     }
     if (j->has_friction) {
-        snprintf(p, sizeof p, "%s/joint/friction/coefficient", at);
         if (!isfinite(j->friction_coefficient) || j->friction_coefficient < 0.0) {
-            gx_fail(err, GX_INVALID_PHYSICS, p, "%s must be finite and >= 0", p);
+            gx_fail(err, GX_INVALID_PHYSICS, AT("/joint/friction/coefficient"), "%s must be finite and >= 0", p);
             return -1;
         }
-        snprintf(p, sizeof p, "%s/joint/friction/radius", at);
         if (!isfinite(j->friction_radius) || j->friction_radius < 0.0) {
-            gx_fail(err, GX_INVALID_PHYSICS, p, "%s must be finite and >= 0", p);
+            gx_fail(err, GX_INVALID_PHYSICS, AT("/joint/friction/radius"), "%s must be finite and >= 0", p);
             return -1;
         }
     }
@@ -278,6 +260,16 @@ static int check_options(const gx_options *o, gx_error *err)
     return 0;
 }
 
+static void load_prefix(char *at, size_t i)
+{
+    char tmp[24];
+    int n = 0, k = 7;
+    memcpy(at, "/loads/", 7);
+    do { tmp[n++] = (char)('0' + i % 10); i /= 10; } while (i);
+    while (n) at[k++] = tmp[--n];
+    at[k] = '\0';
+}
+
 int gx_validate_def(const gx_system_def *def, gx_error *err)
 {
     if (!def) {
@@ -300,7 +292,7 @@ int gx_validate_def(const gx_system_def *def, gx_error *err)
     char at[64];
     for (size_t i = 0; i < def->n_loads; i++) {
         const gx_load_def *ld = &def->loads[i];
-        snprintf(at, sizeof at, "/loads/%zu", i);
+        load_prefix(at, i);
         if (!ld->body.name || !ld->body.name[0]) {
             char p[80];
             snprintf(p, sizeof p, "%s/name", at);
@@ -315,12 +307,15 @@ int gx_validate_def(const gx_system_def *def, gx_error *err)
 
 /* A joint's velocities must lie in its free directions: a component along a
    held direction means the input is not a state of this joint. */
-static int check_along(const double *B, int n, const double *v, const char *p, const char *what, gx_error *err)
+static int check_along(const double *B, int n, const double *v, size_t i, const char *field, const char *what,
+                       gx_error *err)
 {
     double tol = 1e-9 + 1e-9 * v3_norm(v);
     for (int k = 0; k < n; k++) {
         double c = v3_dot(B + 3 * k, v);
         if (fabs(c) > tol) {
+            char p[96];
+            snprintf(p, sizeof p, "/loads/%zu%s", i, field);
             gx_fail(err, GX_INVALID_PHYSICS, p,
                     "%s: the %s has a component %.6g along held direction [%.6g, %.6g, %.6g] (tolerance %.3g)", p,
                     what, c, B[3 * k], B[3 * k + 1], B[3 * k + 2], tol);
@@ -332,13 +327,11 @@ static int check_along(const double *B, int n, const double *v, const char *p, c
 
 int gx_validate_velocities(const struct gx_system *sys, gx_error *err)
 {
-    char p[96];
     for (size_t i = 0; i < sys->n; i++) {
         const gx_load *ld = &sys->loads[i];
-        snprintf(p, sizeof p, "/loads/%zu/joint/relative_velocity", i);
-        if (check_along(ld->Bv, ld->nv, ld->vrel, p, "relative velocity", err)) return -1;
-        snprintf(p, sizeof p, "/loads/%zu/angular_velocity", i);
-        if (check_along(ld->Bw, ld->nw, ld->wrel, p, "relative angular velocity (carrier axes)", err)) return -1;
+        if (check_along(ld->Bv, ld->nv, ld->vrel, i, "/joint/relative_velocity", "relative velocity", err)) return -1;
+        if (check_along(ld->Bw, ld->nw, ld->wrel, i, "/angular_velocity", "relative angular velocity (carrier axes)", err))
+            return -1;
     }
     return 0;
 }

@@ -20,7 +20,7 @@ PEER_SEED     ?= 2024
 PEER_CASES    ?= 240
 PEER_TOL      ?= 1e-9
 # the convention fixtures: tests/fixtures if the repository holds them, else the shared copy
-PEER_FIXTURE_DIR ?= $(firstword $(wildcard tests/fixtures /work/shared/fixtures))
+PEER_FIXTURE_DIR ?= $(firstword $(wildcard tests/fixtures $(CURDIR)/../shared/fixtures))
 PEER_FIXTURES  = $(if $(PEER_FIXTURE_DIR),$(wildcard $(PEER_FIXTURE_DIR)/*.request.json))
 PEER_EXAMPLES  = $(wildcard examples/*.json)
 PEER_CASE_DIR := $(PEER_DIR)/cases

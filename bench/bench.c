@@ -1,0 +1,293 @@
+/* make bench: medians of repeated in-process runs (never part of make test).
+ *   - solve time without JSON, dense and structured, L = 1 .. 10^6
+ *   - the same with 5 friction iterations
+ *   - heap held by the system and its solution, per load
+ *   - the Soyuz-like example: decode / solve / encode shares
+ * Usage: bench [--quick] [--max-loads N] [--soyuz FILE]
+ */
+#include "gaussrx.h"
+
+#include <malloc.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static uint64_t rng = 0x9E3779B97F4A7C15ull;
+static double urand(void)
+{
+    rng ^= rng << 13; rng ^= rng >> 7; rng ^= rng << 17;
+    return (double)(rng >> 11) / 9007199254740992.0;
+}
+static double sym(void) { return 2.0 * urand() - 1.0; }
+
+static void quat_to_C(const double *q, double (*C)[3])
+{
+    double w = q[0], x = q[1], y = q[2], z = q[3];
+    double R[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
+                      {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
+                      {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) C[i][j] = R[j][i];
+}
+
+/* L loads on a ring around the carrier, joint types in turn; with friction,
+   every channel gets a relative velocity so that 5 iterations are 5 solves. */
+static gx_system_def make_system(size_t L, int friction)
+{
+    gx_system_def d;
+    gx_system_def_init(&d);
+    d.carrier.mass = 1e5;
+    d.carrier.inertia[0][0] = 1e5; d.carrier.inertia[1][1] = 7e6; d.carrier.inertia[2][2] = 7e6;
+    d.carrier.has_angular_velocity = 1;
+    d.carrier.angular_velocity[1] = 0.01; d.carrier.angular_velocity[2] = -0.004;
+    d.carrier.force[0] = 1e6;
+    d.gravity[0] = -9.81;
+    d.loads = calloc(L, sizeof *d.loads);
+    d.n_loads = L;
+    for (size_t i = 0; i < L; i++) {
+        gx_load_def *ld = &d.loads[i];
+        gx_load_def_init(ld);
+        char *nm = malloc(24);
+        snprintf(nm, 24, "load-%zu", i);
+        ld->body.name = nm;
+        ld->body.mass = 1e3 + 4e4 * urand();
+        ld->body.inertia[0][0] = 1e4 * (1 + urand()); ld->body.inertia[1][1] = 1e6 * (1 + urand());
+        ld->body.inertia[2][2] = 1e6 * (1 + urand());
+        double q[4] = {1 + sym(), 0.3 * sym(), 0.3 * sym(), 0.3 * sym()}, n = 0;
+        for (int k = 0; k < 4; k++) n += q[k] * q[k];
+        for (int k = 0; k < 4; k++) q[k] /= sqrt(n);
+        ld->orientation_kind = GX_ORIENTATION_QUATERNION;
+        memcpy(ld->quaternion, q, sizeof q);
+        double th = 2 * M_PI * (double)i / (double)L;
+        gx_joint_def *j = &ld->joint;
+        j->type = (gx_joint_type)(i % 6);   /* fixed .. planar */
+        j->pole_load[0] = 8; j->pole_load[1] = -1.2;
+        j->pole_carrier[0] = 4; j->pole_carrier[1] = 1.5 * cos(th); j->pole_carrier[2] = 1.5 * sin(th);
+        j->has_axis = 1;
+        j->axis[0] = 1; j->axis[1] = 0.2 * sym(); j->axis[2] = 0.2 * sym();
+        double an = sqrt(j->axis[0] * j->axis[0] + j->axis[1] * j->axis[1] + j->axis[2] * j->axis[2]);
+        for (int k = 0; k < 3; k++) j->axis[k] /= an;
+        ld->body.force[0] = 8e5 * (1 + 0.1 * sym()); ld->body.force[1] = 1e3 * sym();
+        ld->body.moment[2] = 1e3 * sym();
+        if (friction && j->type != GX_JOINT_FIXED) {
+            j->has_friction = 1;
+            j->friction_coefficient = 0.1;
+            j->friction_radius = 0.2;
+            /* relative motion along the free directions */
+            double wrel[3] = {0, 0, 0};
+            if (j->type == GX_JOINT_PRISMATIC || j->type == GX_JOINT_CYLINDRICAL)
+                for (int k = 0; k < 3; k++) j->relative_velocity[k] = 0.5 * j->axis[k];
+            if (j->type == GX_JOINT_PLANAR) {
+                double t[3] = {-j->axis[1], j->axis[0], 0};
+                for (int k = 0; k < 3; k++) j->relative_velocity[k] = 0.5 * t[k];
+            }
+            if (j->type == GX_JOINT_REVOLUTE || j->type == GX_JOINT_CYLINDRICAL || j->type == GX_JOINT_SPHERICAL)
+                for (int k = 0; k < 3; k++) wrel[k] = 0.3 * j->axis[k];
+            double C[3][3], wc[3];
+            quat_to_C(q, C);
+            for (int k = 0; k < 3; k++) wc[k] = d.carrier.angular_velocity[k] + wrel[k];
+            ld->body.has_angular_velocity = 1;
+            for (int r = 0; r < 3; r++) ld->body.angular_velocity[r] = C[r][0] * wc[0] + C[r][1] * wc[1] + C[r][2] * wc[2];
+        }
+    }
+    if (friction) {
+        d.options.friction_method = GX_FRICTION_FIXED_POINT;
+        d.options.friction_max_iterations = 5;
+        d.options.friction_tolerance = 1e-300;
+    }
+    return d;
+}
+
+static void free_def(gx_system_def *d)
+{
+    for (size_t i = 0; i < d->n_loads; i++) free((char *)d->loads[i].body.name);
+    free(d->loads);
+}
+
+static int cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Median seconds per solve over `reps` repeats of at least `min_s` each. */
+static double time_solve(const gx_system *sys, gx_solution *sol, int reps, double min_s)
+{
+    double t[64];
+    if (reps > 64) reps = 64;
+    gx_solve(sys, sol, NULL);   /* warm the solution's memory */
+    long k = 1;
+    for (;;) {
+        double t0 = now();
+        for (long i = 0; i < k; i++) gx_solve(sys, sol, NULL);
+        double dt = now() - t0;
+        if (dt >= min_s || k > (1L << 30)) break;
+        k *= 2;
+    }
+    for (int r = 0; r < reps; r++) {
+        double t0 = now();
+        for (long i = 0; i < k; i++) gx_solve(sys, sol, NULL);
+        t[r] = (now() - t0) / (double)k;
+    }
+    qsort(t, (size_t)reps, sizeof *t, cmp);
+    return t[reps / 2];
+}
+
+static size_t heap_in_use(void)
+{
+    struct mallinfo2 mi = mallinfo2();
+    return mi.uordblks + mi.hblkhd;
+}
+
+typedef struct row {
+    size_t L;
+    double t_dense, t_struct, t_fric;
+    double bytes_per_load;
+    double violation;
+} row;
+
+static row measure(size_t L, int with_dense, int reps, double min_s)
+{
+    row r = {L, NAN, NAN, NAN, NAN, NAN};
+    gx_error err;
+    gx_system_def d = make_system(L, 0);
+    size_t h0 = heap_in_use();
+    d.options.solver = GX_SOLVER_STRUCTURED;
+    gx_system *sys = gx_system_new(&d, &err);
+    if (!sys) { fprintf(stderr, "L=%zu: %s at %s\n", L, err.message, err.pointer); exit(1); }
+    gx_solution *sol = gx_solution_new();
+    r.t_struct = time_solve(sys, sol, reps, min_s);
+    r.violation = sol->diagnostics.constraint_violation;
+    r.bytes_per_load = (double)(heap_in_use() - h0) / (double)L;
+    gx_solution_free(sol);
+    gx_system_free(sys);
+    if (with_dense) {
+        d.options.solver = GX_SOLVER_DENSE;
+        sys = gx_system_new(&d, &err);
+        sol = gx_solution_new();
+        r.t_dense = time_solve(sys, sol, reps > 5 && L > 256 ? 3 : reps, min_s);
+        gx_solution_free(sol);
+        gx_system_free(sys);
+    }
+    free_def(&d);
+    d = make_system(L, 1);
+    d.options.solver = GX_SOLVER_STRUCTURED;
+    sys = gx_system_new(&d, &err);
+    if (!sys) { fprintf(stderr, "L=%zu friction: %s at %s\n", L, err.message, err.pointer); exit(1); }
+    sol = gx_solution_new();
+    r.t_fric = time_solve(sys, sol, reps, min_s);
+    if (sol->friction.iterations != 5) fprintf(stderr, "note: L=%zu ran %d friction iterations\n", L, sol->friction.iterations);
+    gx_solution_free(sol);
+    gx_system_free(sys);
+    free_def(&d);
+    return r;
+}
+
+static char *read_file(const char *path, size_t *n)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    long len = ftell(f);
+    rewind(f);
+    char *b = malloc((size_t)len + 1);
+    *n = fread(b, 1, (size_t)len, f);
+    fclose(f);
+    return b;
+}
+
+static void soyuz_shares(const char *path)
+{
+    size_t n;
+    char *json = read_file(path, &n);
+    if (!json) { fprintf(stderr, "no %s\n", path); return; }
+    gx_limits lim = {0};
+    gx_solution *sol = gx_solution_new();
+    gx_buf out = {0, 0, 0};
+    enum { REPS = 21 };
+    double dec[REPS], slv[REPS], enc[REPS], tot[REPS], solve_only[REPS];
+    const int K = 2000;
+    gx_error err;
+    gx_system *sys = gx_decode(json, n, &lim, &err);
+    for (int r = 0; r < REPS; r++) {
+        uint64_t d = 0, s = 0, e = 0;
+        double t0 = now();
+        for (int k = 0; k < K; k++) {
+            gx_request_stats st;
+            out.len = 0;
+            gx_solve_json(json, n, &lim, 0, &out, sol, &st);
+            d += st.decode_ns; s += st.solve_ns; e += st.encode_ns;
+        }
+        tot[r] = (now() - t0) / K;
+        dec[r] = 1e-9 * (double)d / K; slv[r] = 1e-9 * (double)s / K; enc[r] = 1e-9 * (double)e / K;
+        t0 = now();
+        for (int k = 0; k < 20 * K; k++) gx_solve(sys, sol, NULL);
+        solve_only[r] = (now() - t0) / (20 * K);
+    }
+    qsort(dec, REPS, sizeof *dec, cmp); qsort(slv, REPS, sizeof *slv, cmp); qsort(enc, REPS, sizeof *enc, cmp);
+    qsort(tot, REPS, sizeof *tot, cmp); qsort(solve_only, REPS, sizeof *solve_only, cmp);
+    double sum = dec[REPS / 2] + slv[REPS / 2] + enc[REPS / 2];
+    printf("\nSoyuz-like example (%s), medians of %d runs:\n", path, REPS);
+    printf("  solve in-process (gx_solve, diagnostics included): %.3f us\n", 1e6 * solve_only[REPS / 2]);
+    printf("  JSON request -> JSON response: %.2f us per request (%zu bytes out)\n", 1e6 * tot[REPS / 2], out.len);
+    printf("    decode %.2f us (%.0f%%), solve %.2f us (%.0f%%), encode %.2f us (%.0f%%)\n", 1e6 * dec[REPS / 2],
+           100 * dec[REPS / 2] / sum, 1e6 * slv[REPS / 2], 100 * slv[REPS / 2] / sum, 1e6 * enc[REPS / 2],
+           100 * enc[REPS / 2] / sum);
+    gx_system_free(sys);
+    gx_solution_free(sol);
+    gx_buf_free(&out);
+    free(json);
+}
+
+int main(int argc, char **argv)
+{
+    size_t max_loads = 1000000;
+    int quick = 0;
+    const char *soyuz = "examples/soyuz.json";
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--quick")) quick = 1;
+        else if (!strcmp(argv[i], "--max-loads") && i + 1 < argc) max_loads = strtoul(argv[++i], NULL, 10);
+        else if (!strcmp(argv[i], "--soyuz") && i + 1 < argc) soyuz = argv[++i];
+    }
+    static const size_t sizes[] = {1, 4, 16, 64, 256, 1024, 4096, 16384, 65536, 262144, 1000000};
+    printf("gaussrx %s bench: medians of repeated runs in one process (seconds per solve)\n", GX_VERSION);
+    printf("%9s %12s %12s %12s %10s %12s %12s %10s\n", "L", "dense", "structured", "dense/str", "us/load",
+           "5 friction", "B/load", "violation");
+    row rows[16];
+    int nr = 0;
+    for (size_t k = 0; k < sizeof sizes / sizeof *sizes && sizes[k] <= max_loads; k++) {
+        size_t L = sizes[k];
+        int dense = L <= (quick ? 256 : 1024);
+        int reps = L >= 65536 ? 5 : 11;
+        row r = measure(L, dense, reps, L >= 65536 ? 0.0 : (quick ? 0.002 : 0.01));
+        rows[nr++] = r;
+        char dstr[16] = "-", ratio[16] = "-";
+        if (!isnan(r.t_dense)) {
+            snprintf(dstr, sizeof dstr, "%.3e", r.t_dense);
+            snprintf(ratio, sizeof ratio, "%.1f", r.t_dense / r.t_struct);
+        }
+        printf("%9zu %12s %12.3e %12s %10.4f %12.3e %12.0f %10.1e\n", L, dstr, r.t_struct, ratio,
+               1e6 * r.t_struct / (double)L, r.t_fric, r.bytes_per_load, r.violation);
+        fflush(stdout);
+    }
+    /* fitted exponent of the structured time over L >= 256 */
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int m = 0;
+    for (int k = 0; k < nr; k++)
+        if (rows[k].L >= 256) {
+            double x = log((double)rows[k].L), y = log(rows[k].t_struct);
+            sx += x; sy += y; sxx += x * x; sxy += x * y; m++;
+        }
+    if (m >= 2) printf("structured time ~ L^%.3f over L >= 256\n", (m * sxy - sx * sy) / (m * sxx - sx * sx));
+    soyuz_shares(soyuz);
+    return 0;
+}
