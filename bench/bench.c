@@ -56,8 +56,8 @@ static gx_system_def make_system(size_t L, int friction)
     for (size_t i = 0; i < L; i++) {
         gx_load_def *ld = &d.loads[i];
         gx_load_def_init(ld);
-        char *nm = malloc(24);
-        snprintf(nm, 24, "load-%zu", i);
+        char *nm = malloc(32);
+        snprintf(nm, 32, "load-%zu", i);
         ld->body.name = nm;
         ld->body.mass = 1e3 + 4e4 * urand();
         ld->body.inertia[0][0] = 1e4 * (1 + urand()); ld->body.inertia[1][1] = 1e6 * (1 + urand());

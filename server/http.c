@@ -19,6 +19,9 @@
 /* Buffers larger than this are freed after the request instead of being kept
    for the connection's next one. */
 #define KEEP_BUFFER (1u << 20)
+/* A body past max_body is still read (and dropped) up to max_body more, and
+   at least this much, so that even a small limit gets its 413 across. */
+#define DRAIN_MIN (1u << 20)
 /* fds kept for everything but client connections (listen socket, epoll and
    wake-up fds of each thread, stderr, ...). */
 #define FD_RESERVE 64
@@ -188,17 +191,18 @@ static enum MHD_Result begin(struct MHD_Connection *mc, const char *url, const c
     return c->ready && has_body(mc, rq.content_length) ? send_reply(c) : MHD_YES;
 }
 
-/* Past max_body the rest is read and dropped, so that the 413 can be sent once
-   the body ends (MHD cannot reply in the middle of one). A client that goes on
-   for another max_body is cut off. */
+/* A declared length past max_body was refused before reading. A chunked body
+   that grows past it is read on and dropped, so that the 413 can be sent when
+   it ends (MHD cannot reply in the middle of one); a client that goes on for
+   long after the limit is cut off. */
 static enum MHD_Result take_body(conn *c, const char *data, size_t n)
 {
-    size_t max = c->http->max_body;
+    uint64_t max = c->http->max_body;
     c->bytes_in += n;
     if (!c->too_large && c->body.len + n > max)
         c->too_large = 1;
     if (c->too_large)
-        return c->bytes_in > 2 * (uint64_t)max ? MHD_NO : MHD_YES;
+        return c->bytes_in > 2 * max + DRAIN_MIN ? MHD_NO : MHD_YES;
     if (gx_buf_reserve(&c->body, n + 1) != 0)
         return MHD_NO;
     memcpy(c->body.data + c->body.len, data, n);
