@@ -192,8 +192,10 @@ typedef struct gx_joint_result {
     double force[3], moment[3];       /* R_i, M_i of the carrier on the load, carrier axes */
     double force_load_axes[3], moment_load_axes[3];
     int n_translation, n_rotation;    /* columns of B_v, B_ω */
-    double basis_translation[3][3];   /* rows: the unit directions used, carrier axes */
-    double basis_rotation[3][3];
+    /* the unit directions used (rows, carrier axes); they point into the
+       gx_system, valid while it lives */
+    const double (*basis_translation)[3];
+    const double (*basis_rotation)[3];
     double multipliers_translation[3];/* λ_iv, λ_iω along that basis */
     double multipliers_rotation[3];
     gx_friction_state state, slide, turn;
@@ -277,7 +279,7 @@ typedef struct gx_solution {
     double *delta_z_by_body;          /* 1 + n_loads: [0] carrier, [1+i] load i */
     gx_friction_report friction;
     int has_separation;
-    gx_separation separation;
+    gx_separation separation;         /* its arrays exist once a release has been solved */
     size_t n_warnings;
     gx_warning *warnings;
     gx_diagnostics diagnostics;

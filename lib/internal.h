@@ -82,6 +82,8 @@ enum {
    Accelerations q are 6 per body, body 0 the carrier, carrier coordinates. */
 struct gx_work {
     size_t cap;                 /* loads the arrays are sized for */
+    size_t cap_rows, cap_fric;  /* rows; loads of the friction arrays */
+    int fric;                   /* this system has friction: Pf.. are there */
     gx_layout lay;
     gx_factor fac;
     unsigned char *held;
@@ -173,7 +175,7 @@ void gx_project(const double *F, int nf, const double *v, double *out);
 
 /* report.c */
 double gx_energy_s(const struct gx_system *sys, const double *q);
-int gx_work_reserve(struct gx_work *w, size_t n_loads);
+int gx_work_reserve(struct gx_work *w, const struct gx_system *sys);
 void gx_work_free(struct gx_work *w);
 
 #endif

@@ -50,23 +50,28 @@ void gx_solution_free(gx_solution *s)
 
 static size_t solution_cap(const gx_solution *s) { return s->work_->cap; }
 
-static int solution_reserve(gx_solution *s, size_t n)
+static int solution_reserve(gx_solution *s, const struct gx_system *sys)
 {
+    size_t n = sys->n;
     int fresh = !s->joints || solution_cap(s) < n;
-    if (gx_work_reserve(s->work_, n)) return -1;
-    if (!fresh) return 0;
-    free_arrays(s);
-    s->joints = malloc(n * sizeof *s->joints);
-    s->accelerations.loads = malloc(n * sizeof *s->accelerations.loads);
-    s->delta_z_by_body = malloc((n + 1) * sizeof *s->delta_z_by_body);
-    s->separation.released = malloc(n * sizeof *s->separation.released);
-    s->separation.accelerations_after.loads = malloc(n * sizeof *s->separation.accelerations_after.loads);
-    s->separation.joints_after = malloc(n * sizeof *s->separation.joints_after);
-    s->separation.relative = malloc(n * sizeof *s->separation.relative);
-    return s->joints && s->accelerations.loads && s->delta_z_by_body && s->separation.released &&
-                   s->separation.accelerations_after.loads && s->separation.joints_after && s->separation.relative
-               ? 0
-               : -1;
+    if (gx_work_reserve(s->work_, sys)) return -1;
+    if (fresh) {
+        free_arrays(s);
+        s->joints = malloc(n * sizeof *s->joints);
+        s->accelerations.loads = malloc(n * sizeof *s->accelerations.loads);
+        s->delta_z_by_body = malloc((n + 1) * sizeof *s->delta_z_by_body);
+        if (!s->joints || !s->accelerations.loads || !s->delta_z_by_body) return -1;
+    }
+    /* the separation's arrays only for systems that release something */
+    if (sys->n_released && !s->separation.joints_after) {
+        gx_separation *sp = &s->separation;
+        sp->released = malloc(n * sizeof *sp->released);
+        sp->accelerations_after.loads = malloc(n * sizeof *sp->accelerations_after.loads);
+        sp->joints_after = malloc(n * sizeof *sp->joints_after);
+        sp->relative = malloc(n * sizeof *sp->relative);
+        if (!sp->released || !sp->accelerations_after.loads || !sp->joints_after || !sp->relative) return -1;
+    }
+    return 0;
 }
 
 static void warn(gx_solution *s, const char *code, const char *pointer, const char *fmt, ...)
@@ -108,8 +113,8 @@ static size_t fill_joints(const struct gx_system *sys, const struct gx_work *w, 
         m3_mul_v(r->moment_load_axes, ld->C, r->moment);
         r->n_translation = ld->nv;
         r->n_rotation = ld->nw;
-        memcpy(r->basis_translation, ld->Bv, sizeof ld->Bv);
-        memcpy(r->basis_rotation, ld->Bw, sizeof ld->Bw);
+        r->basis_translation = (const double (*)[3])ld->Bv;
+        r->basis_rotation = (const double (*)[3])ld->Bw;
         size_t o = w->lay.off[i];
         for (int k = 0; k < ld->nv; k++) r->multipliers_translation[k] = w->x[o + (size_t)k];
         for (int k = 0; k < ld->nw; k++) r->multipliers_rotation[k] = w->x[o + w->lay.ntr[i] + (size_t)k];
@@ -118,8 +123,12 @@ static size_t fill_joints(const struct gx_system *sys, const struct gx_work *w, 
         r->state = (r->slide == GX_STATE_STICK || r->turn == GX_STATE_STICK) ? GX_STATE_STICK
                    : (r->slide == GX_STATE_SLIP || r->turn == GX_STATE_SLIP) ? GX_STATE_SLIP
                                                                             : GX_STATE_NONE;
-        v3_set(r->friction_force, w->kind_v[i] == GX_CH_STUCK ? Hv : w->Pf + 3 * i);
-        v3_set(r->friction_moment, w->kind_w[i] == GX_CH_STUCK ? Hw : w->Qf + 3 * i);
+        v3_zero(r->friction_force);
+        v3_zero(r->friction_moment);
+        if (w->kind_v[i] == GX_CH_STUCK) v3_set(r->friction_force, Hv);
+        else if (w->fric) v3_set(r->friction_force, w->Pf + 3 * i);
+        if (w->kind_w[i] == GX_CH_STUCK) v3_set(r->friction_moment, Hw);
+        else if (w->fric) v3_set(r->friction_moment, w->Qf + 3 * i);
     }
     return j;
 }
@@ -300,7 +309,7 @@ gx_code gx_solve(const gx_system *sys, gx_solution *s, gx_error *err)
     if (!err) err = &local;
     gx_error_clear(err);
     if (!sys || !s) { gx_fail(err, GX_INTERNAL, "", "no system or solution"); return err->code; }
-    if (solution_reserve(s, sys->n)) { gx_fail(err, GX_INTERNAL, "", "out of memory"); return err->code; }
+    if (solution_reserve(s, sys)) { gx_fail(err, GX_INTERNAL, "", "out of memory"); return err->code; }
     struct gx_work *w = s->work_;
     s->n_warnings = 0;
     s->has_separation = 0;

@@ -45,7 +45,8 @@ int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w)
 {
     gx_layout *L = &w->lay;
     size_t n = L->n_rows;
-    gx_apply_pole_forces(sys, L, NULL, w->Pf, w->Qf, 1, w->af);
+    const double *Pf = w->fric ? w->Pf : NULL, *Qf = w->fric ? w->Qf : NULL;
+    gx_apply_pole_forces(sys, L, NULL, Pf, Qf, 1, w->af);
     gx_rows_of(sys, L, w->af, 1, w->b);
     for (size_t r = 0; r < n; r++) w->x[r] = w->b[r] = -w->b[r];
     gx_factor_solve(&w->fac, sys, L, w->x);
@@ -67,7 +68,7 @@ int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w)
         prev = rn;
         gx_factor_solve(&w->fac, sys, L, w->r);
         for (size_t r = 0; r < n; r++) w->x[r] += w->r[r];
-        gx_apply_pole_forces(sys, L, w->x, w->Pf, w->Qf, 1, w->q);
+        gx_apply_pole_forces(sys, L, w->x, Pf, Qf, 1, w->q);
         w->refinement_steps++;
     }
     return 0;
@@ -220,8 +221,10 @@ int gx_solve_config(const struct gx_system *sys, struct gx_work *w, const unsign
     if (held != w->held) memcpy(w->held, held, sys->n);
     gx_layout_build(&w->lay, sys, w->held, NULL, NULL);
     if (factor_layout(sys, w, err)) return -1;
-    memset(w->Pf, 0, 3 * sys->n * sizeof *w->Pf);
-    memset(w->Qf, 0, 3 * sys->n * sizeof *w->Qf);
+    if (w->fric) {
+        memset(w->Pf, 0, 3 * sys->n * sizeof *w->Pf);
+        memset(w->Qf, 0, 3 * sys->n * sizeof *w->Qf);
+    }
     gx_solve_at_friction(sys, w);
     int any_friction = 0;
     for (size_t i = 0; i < sys->n; i++) any_friction |= held[i] && sys->loads[i].has_friction;

@@ -15,21 +15,51 @@ static int grow(void **p, size_t bytes)
 
 #define GROW(ptr, count) (grow((void **)&(ptr), (count) * sizeof *(ptr)))
 
-int gx_work_reserve(struct gx_work *w, size_t n)
+/* Rows a system can have: its held directions, plus the free ones of every
+   friction channel that may stick. */
+static size_t max_rows(const struct gx_system *sys)
 {
-    if (w->cap >= n) return 0;
-    size_t rows = 6 * n, q = 6 * (n + 1);
+    size_t r = 0;
+    for (size_t i = 0; i < sys->n; i++) {
+        const gx_load *ld = &sys->loads[i];
+        r += (size_t)(ld->nv + ld->nw);
+        if (ld->has_friction) r += (size_t)(ld->nfv + ld->nfw);
+    }
+    return r;
+}
+
+/* Per-load arrays (n) and per-row arrays (rows); the friction iteration's
+   only for systems with friction. */
+int gx_work_reserve(struct gx_work *w, const struct gx_system *sys)
+{
+    size_t n = sys->n, rows = max_rows(sys), q = 6 * (n + 1);
     gx_layout *L = &w->lay;
-    if (GROW(L->off, n) || GROW(L->held, n) || GROW(L->stick_v, n) || GROW(L->stick_w, n) || GROW(L->ntr, n) ||
-        GROW(L->nro, n) || GROW(L->e, rows) || GROW(w->held, n) || GROW(w->x, rows) || GROW(w->b, rows) ||
-        GROW(w->r, rows) || GROW(w->tmp, rows) || GROW(w->tmp2, rows) || GROW(w->q, q) || GROW(w->af, q) ||
-        GROW(w->dq, q) || GROW(w->q_before, q) || GROW(w->Pf, 3 * n) || GROW(w->Qf, 3 * n) ||
-        GROW(w->dir_v, 3 * n) || GROW(w->dir_w, 3 * n) || GROW(w->kind_v, n) || GROW(w->kind_w, n) ||
-        GROW(w->N, n) || GROW(w->xs, rows) || GROW(w->xs_prev, rows))
-        return -1;
-    w->cap = n;
-    /* history is sized by iterations too: drop it, it regrows on demand */
-    w->cap_iter = 0;
+    if (w->cap < n) {
+        if (GROW(L->off, n) || GROW(L->held, n) || GROW(L->stick_v, n) || GROW(L->stick_w, n) ||
+            GROW(L->ntr, n) || GROW(L->nro, n) || GROW(w->held, n) || GROW(w->q, q) || GROW(w->af, q) ||
+            GROW(w->dq, q) || GROW(w->kind_v, n) || GROW(w->kind_w, n))
+            return -1;
+        if (sys->n_released && GROW(w->q_before, q)) return -1;
+        w->cap = n;
+        w->cap_fric = 0;
+        w->cap_iter = 0;   /* history is sized by loads too: it regrows on demand */
+    }
+    if (sys->n_released && !w->q_before && GROW(w->q_before, 6 * (w->cap + 1))) return -1;
+    if (w->cap_rows < rows) {
+        /* tmp and tmp2 also serve the condition estimate: at least one row */
+        size_t r = rows ? rows : 1;
+        if (GROW(L->e, r) || GROW(w->x, r) || GROW(w->b, r) || GROW(w->r, r) || GROW(w->tmp, r) || GROW(w->tmp2, r))
+            return -1;
+        w->cap_rows = rows;
+    }
+    if (sys->any_friction && w->cap_fric < n) {
+        size_t m = w->cap;
+        if (GROW(w->Pf, 3 * m) || GROW(w->Qf, 3 * m) || GROW(w->dir_v, 3 * m) || GROW(w->dir_w, 3 * m) ||
+            GROW(w->N, m) || GROW(w->xs, 6 * m) || GROW(w->xs_prev, 6 * m))
+            return -1;
+        w->cap_fric = m;
+    }
+    w->fric = sys->any_friction;
     return 0;
 }
 
