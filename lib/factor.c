@@ -21,54 +21,71 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* In-place lower Cholesky of an n×n block with leading dimension ld.
+/* In-place lower Cholesky of an n×n block with leading dimension ld; the
+   diagonal keeps the reciprocal pivots 1/l_jj, so substitutions multiply.
    Returns the row of the first bad pivot + 1, or 0; *minp gets the smallest pivot. */
 static int chol_small(double *a, int n, int ld, double *minp)
 {
     for (int j = 0; j < n; j++) {
-        double d = a[j * ld + j];
-        for (int k = 0; k < j; k++) d -= a[j * ld + k] * a[j * ld + k];
+        double *aj = a + j * ld;
+        double d = aj[j];
+        for (int k = 0; k < j; k++) d -= aj[k] * aj[k];
         if (!(d > 0.0) || !isfinite(d)) return j + 1;
         d = sqrt(d);
         if (d < *minp) *minp = d;
-        a[j * ld + j] = d;
+        double r = 1.0 / d;
+        aj[j] = r;
         for (int i = j + 1; i < n; i++) {
-            double s = a[i * ld + j];
-            for (int k = 0; k < j; k++) s -= a[i * ld + k] * a[j * ld + k];
-            a[i * ld + j] = s / d;
+            double *ai = a + i * ld;
+            double s = ai[j];
+            for (int k = 0; k < j; k++) s -= ai[k] * aj[k];
+            ai[j] = s * r;
         }
     }
     return 0;
 }
 
-/* x ← L⁻¹ x, then x ← L⁻ᵀ x */
-static void fwd_small(const double *l, int n, int ld, double *x)
+/* x ← L⁻¹ x, then x ← L⁻ᵀ x (diagonal holds 1/l_jj) */
+static inline void fwd_small(const double *l, int n, int ld, double *x)
 {
     for (int i = 0; i < n; i++) {
+        const double *li = l + i * ld;
         double s = x[i];
-        for (int k = 0; k < i; k++) s -= l[i * ld + k] * x[k];
-        x[i] = s / l[i * ld + i];
+        for (int k = 0; k < i; k++) s -= li[k] * x[k];
+        x[i] = s * li[i];
     }
 }
-static void bwd_small(const double *l, int n, int ld, double *x)
+static inline void bwd_small(const double *l, int n, int ld, double *x)
 {
     for (int i = n - 1; i >= 0; i--) {
         double s = x[i];
         for (int k = i + 1; k < n; k++) s -= l[k * ld + i] * x[k];
-        x[i] = s / l[i * ld + i];
+        x[i] = s * l[i * ld + i];
+    }
+}
+
+/* Z ← L⁻¹ Z for an n×6 block Z, row by row. */
+static inline void fwd_rows6(const double *l, int n, double (*z)[6])
+{
+    for (int i = 0; i < n; i++) {
+        const double *li = l + 6 * i;
+        for (int k = 0; k < i; k++) {
+            double c = li[k];
+            for (int m = 0; m < 6; m++) z[i][m] -= c * z[k][m];
+        }
+        for (int m = 0; m < 6; m++) z[i][m] *= li[i];
     }
 }
 
 /* trace(D⁻¹) = ‖L⁻¹‖_F² from the Cholesky factor: it bounds ‖D⁻¹‖₂. */
 static double inv_trace(const double *l, int n)
 {
+    double z[6][6] = {{0}};
+    for (int i = 0; i < n; i++) z[i][i] = 1.0;
+    fwd_rows6(l, n, z);
     double t = 0;
-    for (int c = 0; c < n; c++) {
-        double col[6] = {0, 0, 0, 0, 0, 0};
-        col[c] = 1.0;
-        fwd_small(l, n, 6, col);
-        for (int k = c; k < n; k++) t += col[k] * col[k];
-    }
+    for (int i = 0; i < n; i++)
+        for (int k = 0; k <= i; k++) t += z[i][k] * z[i][k];
     return t;
 }
 
@@ -139,21 +156,17 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx
                     "the joint block of load %zu cannot be factored in double precision (pivot %d)", i, bad);
             return -1;
         }
-        /* K += (L_i⁻¹ H_i)ᵀ (L_i⁻¹ H_i) */
-        for (int c = 0; c < 6; c++) {
-            double col[6];
-            for (int a = 0; a < n; a++) col[a] = h[a][c];
-            fwd_small(D, n, 6, col);
-            for (int a = 0; a < n; a++) z[a][c] = col[a];
-        }
-        for (int p = 0; p < 6; p++)
-            for (int q = 0; q <= p; q++) {
-                double v = 0;
-                for (int a = 0; a < n; a++) v += z[a][p] * z[a][q];
-                F->K[6 * p + q] += v;
-                if (p != q) F->K[6 * q + p] += v;
+        /* K += (L_i⁻¹ H_i)ᵀ (L_i⁻¹ H_i), lower triangle (mirrored once at the end) */
+        memcpy(z, h, (size_t)n * sizeof z[0]);
+        fwd_rows6(D, n, z);
+        for (int a = 0; a < n; a++)
+            for (int p = 0; p < 6; p++) {
+                double zp = z[a][p];
+                for (int q = 0; q <= p; q++) F->K[6 * p + q] += zp * z[a][q];
             }
     }
+    for (int p = 0; p < 6; p++)
+        for (int q = 0; q < p; q++) F->K[6 * q + p] = F->K[6 * p + q];
     memcpy(F->LK, F->K, sizeof F->K);
     if (chol_small(F->LK, 6, 6, &minp)) {
         gx_fail(err, GX_ILL_CONDITIONED, "", "the carrier's effective inertia cannot be factored in double precision");
