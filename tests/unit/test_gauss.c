@@ -198,11 +198,9 @@ static void test_least_constraint_three_ways_agree(void **state)
            N_SYSTEMS, worst_three, worst_viol, worst_res);
 }
 
-/* The reactions do no work on compatible motions: λ·(J δ) = 0 means the
-   reaction forces are orthogonal (in the plain sense) to every compatible δ,
-   i.e. Jᵀλ = M(q̈ − a) lies in the row space of J. A fixed load at rest (one
-   rigid body) has min ΔZ = 0 exactly when the free accelerations are already
-   compatible: both bodies given the same rigid motion. */
+/* When the free motion already satisfies every joint (all bodies given the same
+   uniform free acceleration, nothing turning), the least constraint is zero:
+   no reaction, no couple, min ΔZ = 0. */
 static void test_compatible_free_motion_needs_no_constraint(void **state)
 {
     (void)state;
