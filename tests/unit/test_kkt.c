@@ -209,7 +209,9 @@ static void test_dense_and_structured_solvers_agree(void **state)
         gx_system *syss = tl_system_new_ok(&def);
         tl_solve_ok(sysd, sd);
         tl_solve_ok(syss, ss);
-        if (sd->diagnostics.condition_estimate < 1e4 && ss->diagnostics.condition_estimate < 1e4) {
+        /* the dense solver's estimate is LAPACK's dpocon; the structured one is an
+           O(L) upper bound that may overshoot: gate on the former */
+        if (sd->diagnostics.condition_estimate < 1e4) {
             size_t n = def.n_loads;
             double fs = 0, ms = 0, df = 0, dm = 0, as = 0, da = 0;
             for (size_t i = 0; i < n; i++) {
@@ -243,7 +245,7 @@ static void test_dense_and_structured_solvers_agree(void **state)
     assert_true(compared >= N_SYSTEMS / 2);
     gx_solution_free(sd);
     gx_solution_free(ss);
-    printf("[ KKT      ] dense vs structured over %d systems with condition estimate < 1e4: largest relative "
+    printf("[ KKT      ] dense vs structured over %d systems with a (dense) condition estimate < 1e4: largest relative "
            "difference %.3g\n",
            compared, worst);
 }
