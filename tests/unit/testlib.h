@@ -23,6 +23,7 @@
 #ifndef TESTLIB_H
 #define TESTLIB_H
 
+#include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
