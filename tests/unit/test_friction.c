@@ -335,16 +335,19 @@ static void test_cylindrical_rest_stick_and_slip(void **state)
     gx_solution_free(s);
 }
 
-/* Prismatic along x at rest, pushed along it by ax, pressed by az. */
-static gx_system *rail_rest(gx_solution *s, double mu, double ax)
+/* Prismatic along x, pushed along it by ax, pressed by 9.8 m/s², sliding at vx. */
+static gx_system *rail_moving(gx_solution *s, double mu, double ax, double vx)
 {
     pair p;
     pair_init(&p, GX_JOINT_PRISMATIC, mu, 0);
     set3(p.load.joint.axis, 1, 0, 0);
+    set3(p.load.joint.relative_velocity, vx, 0, 0);
     free_acc(&p.def.carrier, 0, 0, 0, 0, 0, 0);
     free_acc(&p.load.body, ax, 0, -9.8, 0, 0, 0);
     return solve_ok(&p.def, s);
 }
+
+static gx_system *rail_rest(gx_solution *s, double mu, double ax) { return rail_moving(s, mu, ax, 0.0); }
 
 static void test_rail_rest_stick_or_slip(void **state)
 {
@@ -383,6 +386,26 @@ static void test_rail_rest_stick_or_slip(void **state)
     assert_true(s->friction.converged);
     assert_int_equal(j->slide, GX_STATE_STICK);
     CLOSE(norm3(j->friction_force), 0, 1e-12 * N);
+    gx_system_free(sys);
+
+    /* an impending acceleration at most 1e-12 is none: stuck from the start */
+    sys = rail_rest(s, 0.05, 5e-13);
+    assert_int_equal(s->joints[0].slide, GX_STATE_STICK);
+    assert_int_equal(s->friction.rounds, 1);
+    CLOSE(s->joints[0].friction_force[0], -mred * 5e-13, 1e-12 * N);
+    gx_system_free(sys);
+    sys = rail_rest(s, 0.05, 1e-11);   /* defined, and held by friction: slips, then sticks */
+    assert_int_equal(s->joints[0].slide, GX_STATE_STICK);
+    assert_int_equal(s->friction.rounds, 2);
+    gx_system_free(sys);
+
+    /* relative velocity at most 1e-9 m/s is rest: it may stick; above, it slips against it */
+    sys = rail_moving(s, 0.3, 1.0, 5e-10);
+    assert_int_equal(s->joints[0].slide, GX_STATE_STICK);
+    gx_system_free(sys);
+    sys = rail_moving(s, 0.3, 1.0, -2e-9);
+    assert_int_equal(s->joints[0].slide, GX_STATE_SLIP);
+    CLOSE(s->joints[0].friction_force[0], 0.3 * N, 1e-12 * N);   /* against v, not against the push */
     gx_system_free(sys);
 
     /* exactly at the limit μN = mred·ax: sticks (holding within 1e-9 of μN) */
@@ -533,7 +556,7 @@ static void test_coulomb_conditions_random(void **state)
     (void)state;
     gx_solution *s = gx_solution_new();
     coulomb_stats st = {0, 0, 0, 0};
-    int not_converged = 0, fallback = 0;
+    int not_converged = 0, fallback = 0, max_rounds = 0;
     for (uint64_t seed = 1; seed <= 300; seed++) {
         gx_system_def def;
         size_t n = 1 + (size_t)(seed % 9);
@@ -548,14 +571,19 @@ static void test_coulomb_conditions_random(void **state)
                           gx_friction_method_name(s->friction.method), s->friction.iterations, s->friction.rounds,
                           warning_list(s));
         } else {
+            if (s->friction.rounds > max_rounds) max_rounds = s->friction.rounds;
+            /* the last round's history, whatever the number of rounds */
+            assert_int_equal((int)s->friction.n_history, s->friction.iterations + 1);
+            if (s->friction.iterations > 0)
+                assert_true(s->friction.history[s->friction.n_history - 1].relative_change < def.options.friction_tolerance);
             if (s->friction.method != def.options.friction_method) fallback++;
             check_coulomb(&def, s, seed, &st);
         }
         gx_system_free(sys);
         tl_system_def_free(&def);
     }
-    print_message("coulomb: %d joints; %d channels slip with velocity, %d slip from rest, %d stick; %d fallbacks\n",
-                  st.joints, st.slip_v, st.slip_rest, st.stick, fallback);
+    print_message("coulomb: %d joints; %d channels slip with velocity, %d slip from rest, %d stick; %d fallbacks; "
+                  "up to %d stick/slip rounds\n", st.joints, st.slip_v, st.slip_rest, st.stick, fallback, max_rounds);
     assert_int_equal(not_converged, 0);
     assert_true(st.slip_v > 100 && st.slip_rest > 10 && st.stick > 10);
     gx_solution_free(s);
