@@ -294,6 +294,7 @@ static int alloc_system(struct gx_system *sys, const gx_system_def *def)
 
 gx_system *gx_system_new(const gx_system_def *def, gx_error *err)
 {
+    gx_error_clear(err);
     if (gx_validate_def(def, err)) return NULL;
     struct gx_system *sys = calloc(1, sizeof *sys);
     if (!sys || alloc_system(sys, def)) {
