@@ -154,8 +154,9 @@ static void test_structured_solver_agrees_with_the_kkt_system(void **state)
     kkt_suite(GX_SOLVER_STRUCTURED);
 }
 
-/* Also the multipliers reach the same reactions whatever basis they are in: the
-   reference's own λ give back R, M (a check of the test's own route). */
+/* The reference checked on its own before it judges the library: its q̈ keeps
+   the test's constraint rows (J q̈ + c = 0) and with its λ every body obeys
+   Newton–Euler, M(q̈ − a) = Jᵀλ. */
 static void test_kkt_reference_satisfies_newton_euler_and_the_constraints(void **state)
 {
     (void)state;
