@@ -157,7 +157,7 @@ static run run_anderson(const struct gx_system *sys, struct gx_work *w, size_t n
     double *u = w->aa, *g = u + nf, *f = g + nf, *fp = f + nf, *gp = fp + nf, *work = gp + nf;
     double *dF = work + nf, *dG = dF + AA_WINDOW * nf, *Q = dG + AA_WINDOW * nf;
     double gamma[AA_WINDOW], Rm[AA_WINDOW * AA_WINDOW], f1 = 0;
-    int m = 0, head = 0;
+    int m = 0, head = 0, stalls = 0;
     iteration_zero(sys, w);
     normals_of(sys, w, nf, u);
     for (int k = 1; k <= sys->opt.friction_max_iterations; k++) {
@@ -167,9 +167,13 @@ static run run_anderson(const struct gx_system *sys, struct gx_work *w, size_t n
         if (k == 1) f1 = fn;
         if (k == 2) out.first_ratio = f1 > 0 ? fn / f1 : 0;
         if (step_done(sys, w, k, steps, &out)) {
-            /* a mixed input can repeat itself without being a fixed point */
+            /* a mixed input can repeat itself without being a fixed point:
+               that is a stall (e.g. normals clamped at 0), not convergence */
             if (!out.converged || fn <= 10 * sys->opt.friction_tolerance * (norm2(g, nf) + 1e-300)) break;
             out.converged = 0;
+            if (++stalls >= 3) break;
+        } else {
+            stalls = 0;
         }
         out.diverged = 0;
         if (k > 1) {
@@ -277,14 +281,11 @@ int gx_friction_round(const struct gx_system *sys, struct gx_work *w, gx_round_r
         rr->converged = 1;
         return 0;
     }
+    /* neither converged: return Anderson's run, the method the report names
+       (the plain run's diverging iterates are no answer) */
     rr->inconsistent = p.diverged;
-    if (!p.diverged) {
-        /* neither reached the tolerance, nor did plain diverge: report Anderson's run */
-        run again = run_anderson(sys, w, nf);
-        rr->iterations = again.iterations;
-    } else {
-        rr->iterations = p.iterations;
-    }
+    run again = run_anderson(sys, w, nf);
+    rr->iterations = again.iterations;
     return 0;
 }
 

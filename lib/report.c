@@ -5,11 +5,16 @@
 #include "internal.h"
 #include "vec3.h"
 
+#include <float.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define COND_WARN 1e12
+/* Also warn when the estimated relative error of the answer, condition
+   estimate × backward error (at least ε), exceeds this: below the 1e12 of the
+   contract, double precision can still lose more digits than analysts expect. */
+#define FWD_WARN 1e-7
 #define DENSE_MAX_ROWS 8192         /* 512 MiB of A: beyond, dense is refused */
 #define MATRIX_MAX_ROWS 2048        /* include_matrix returns A in full */
 
@@ -201,7 +206,25 @@ static void fill_friction(const struct gx_system *sys, const struct gx_work *w, 
     f->history = f->n_history ? w->iters : NULL;
 }
 
-static void config_warnings(gx_solution *s, const gx_config_result *cr, double cond, const char *when)
+/* Normwise backward error ‖b − Ax‖ / (‖A‖‖x‖ + ‖b‖) of the state in w: what
+   rounding cost the solve, whatever the size of b. */
+static double backward_error(const struct gx_system *sys, struct gx_work *w)
+{
+    gx_layout *L = &w->lay;
+    size_t n = L->n_rows;
+    if (!n) return 0;
+    gx_rows_of(sys, L, w->q, 1, w->tmp2);   /* J q̈ + c = Ax − b */
+    double r = 0, x = 0, b = 0;
+    for (size_t k = 0; k < n; k++) {
+        r += w->tmp2[k] * w->tmp2[k];
+        x += w->x[k] * w->x[k];
+        b += w->b[k] * w->b[k];
+    }
+    double den = w->fac.anorm * sqrt(x) + sqrt(b);
+    return den > 0 ? sqrt(r) / den : sqrt(r);
+}
+
+static void config_warnings(gx_solution *s, const gx_config_result *cr, double cond, double berr, const char *when)
 {
     if (cr->warn_cycle)
         warn(s, "stick_slip_cycle", "/options/friction",
@@ -219,6 +242,10 @@ static void config_warnings(gx_solution *s, const gx_config_result *cr, double c
     if (cond > COND_WARN)
         warn(s, "ill_conditioned", "", "%scondition estimate %.3g exceeds 1e12: expect fewer correct digits",
              when, cond);
+    else if (cond * fmax(berr, DBL_EPSILON) > FWD_WARN)
+        warn(s, "ill_conditioned", "",
+             "%scondition estimate %.3g times backward error %.3g: the reactions may have only about %.0f correct "
+             "digits", when, cond, fmax(berr, DBL_EPSILON), fmax(0.0, -log10(cond * fmax(berr, DBL_EPSILON))));
 }
 
 /* options.solver "auto": the structured solve is the faster one from a single
@@ -278,7 +305,7 @@ static int separation(const struct gx_system *sys, gx_solution *s, gx_error *err
         sp->relative[k].load = sp->released[k];
         gx_rel_acc(sys, sp->released[k], w->q, 1, sp->relative[k].linear, sp->relative[k].angular);
     }
-    config_warnings(s, &cr, w->cond, "after release: ");
+    config_warnings(s, &cr, w->cond, backward_error(sys, w), "after release: ");
     return 0;
 }
 
@@ -339,7 +366,7 @@ gx_code gx_solve(const gx_system *sys, gx_solution *s, gx_error *err)
     s->min_delta_z = gx_min_delta_z(sys, w, s->delta_z_by_body);
     fill_diagnostics(sys, w, &s->diagnostics);
     fill_friction(sys, w, &cr, &s->friction);
-    config_warnings(s, &cr, w->cond, "");
+    config_warnings(s, &cr, w->cond, backward_error(sys, w), "");
     if (sys->opt.include_matrix && include_matrix(sys, s)) {
         gx_fail(err, GX_INTERNAL, "", "out of memory");
         return err->code;
