@@ -4,6 +4,7 @@
  *   - heap held by the system and its solution, per load
  *   - the Soyuz-like example: decode / solve / encode shares
  * Usage: bench [--quick] [--max-loads N] [--soyuz FILE]
+ *        bench --profile L K     (K structured solves of the L-load system, for perf/callgrind)
  */
 #include "gaussrx.h"
 
@@ -253,6 +254,20 @@ int main(int argc, char **argv)
     size_t max_loads = 1000000;
     int quick = 0;
     const char *soyuz = "examples/soyuz.json";
+    if (argc == 4 && !strcmp(argv[1], "--profile")) {
+        gx_system_def d = make_system(strtoul(argv[2], NULL, 10), 0);
+        gx_error err;
+        gx_system *sys = gx_system_new(&d, &err);
+        gx_solution *sol = gx_solution_new();
+        long k = strtol(argv[3], NULL, 10);
+        double t0 = now();
+        for (long i = 0; i < k; i++) gx_solve(sys, sol, NULL);
+        printf("%.3e s per solve\n", (now() - t0) / (double)k);
+        gx_solution_free(sol);
+        gx_system_free(sys);
+        free_def(&d);
+        return 0;
+    }
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--quick")) quick = 1;
         else if (!strcmp(argv[i], "--max-loads") && i + 1 < argc) max_loads = strtoul(argv[++i], NULL, 10);

@@ -248,7 +248,8 @@ typedef struct gx_diagnostics {
     double half_x_A_x;
     double residual;                  /* ‖Ax − b‖ / ‖b‖ (‖Ax − b‖ when b = 0) */
     double constraint_violation;      /* max |J q̈ + c| */
-    double condition_estimate;        /* 1-norm estimate */
+    double condition_estimate;        /* dense: LAPACK dpocon (1-norm); structured: an O(L) bound, see README */
+    double backward_error;            /* ‖Ax − b‖ / (‖A‖‖x‖ + ‖b‖) */
     double smallest_pivot;            /* smallest Cholesky pivot (diagonal of L) */
     gx_solver_kind solver;            /* dense or structured: what ran */
     int refinement_steps;

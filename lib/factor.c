@@ -15,7 +15,8 @@
 
 #include <float.h>
 
-#define COND_SHARPEN 1e6
+/* Hager sharpens the bound where it nears the warnings (report.c: 4.5e8, 1e12) */
+#define COND_SHARPEN 1e8
 #include <stdio.h>
 #include <lapacke.h>
 #include <stdlib.h>
@@ -99,29 +100,15 @@ static int grow(double **p, size_t *cap, size_t need)
     return 0;
 }
 
-/* s = Σ |h_k| over every row (elementwise): with it, row j of H W_0 Hᵀ has an
-   absolute sum of at most s·|W_0 h_j|, which bounds ‖A‖₁ in O(L). */
-static void h_abs_sum(const struct gx_system *sys, const gx_layout *L, double *s)
-{
-    double g[6][6], h[6][6];
-    memset(s, 0, 6 * sizeof *s);
-    for (size_t i = 0; i < sys->n; i++) {
-        int n = lay_rows(L, i);
-        if (!n) continue;
-        gx_load_rows(sys, L, i, g, h);
-        for (int a = 0; a < n; a++)
-            for (int k = 0; k < 6; k++) s[k] += fabs(h[a][k]);
-    }
-}
-
 static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx_layout *L, gx_error *err)
 {
     if (grow(&F->Ld, &F->cap_Ld, 36 * (sys->n ? sys->n : 1))) {
         gx_fail(err, GX_INTERNAL, "", "out of memory");
         return -1;
     }
-    double s[6];
-    h_abs_sum(sys, L, s);
+    /* ‖A‖₁ ≤ max_j Σ_k |D_jk| + s·m: row j of H𝓜₀⁻¹Hᵀ sums to at most s·|𝓜₀⁻¹h_j|,
+       s = Σ_k |h_k| and m the elementwise max of |𝓜₀⁻¹h_j|, both from this one pass */
+    double s[6] = {0, 0, 0, 0, 0, 0}, mw[6] = {0, 0, 0, 0, 0, 0};
     memset(F->K, 0, sizeof F->K);
     for (int k = 0; k < 3; k++) F->K[7 * k] = sys->m0;
     for (int a = 0; a < 3; a++)
@@ -139,10 +126,13 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx
         for (int a = 0; a < n; a++) {
             double row = 0.0, wh[6];
             for (int b = 0; b < n; b++) row += fabs(D[6 * a + b]);
+            if (row > anorm) anorm = row;
             v3_scale(wh, sys->inv_m0, h[a]);
             m3_mul_v(wh + 3, sys->invI0, h[a] + 3);
-            for (int k = 0; k < 6; k++) row += s[k] * fabs(wh[k]);
-            if (row > anorm) anorm = row;
+            for (int k = 0; k < 6; k++) {
+                s[k] += fabs(h[a][k]);
+                if (fabs(wh[k]) > mw[k]) mw[k] = fabs(wh[k]);
+            }
         }
         int bad = chol_small(D, n, 6, &minp);
         if (!bad) {
@@ -172,6 +162,7 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx
         gx_fail(err, GX_ILL_CONDITIONED, "", "the carrier's effective inertia cannot be factored in double precision");
         return -1;
     }
+    for (int k = 0; k < 6; k++) anorm += s[k] * mw[k];
     F->anorm = anorm;
     F->dinv_bound = dinv;
     F->min_pivot = minp;

@@ -11,24 +11,28 @@ enum { GX_CH_SLIDE = 0, GX_CH_TURN = 1 };
 
 /* A load as the solver sees it: everything in carrier coordinates. */
 typedef struct gx_load {
-    char *name;
-    gx_joint_type type;
-    double m, inv_m;
-    double I[9], invI[9];       /* inertia and its inverse, carrier coordinates */
-    double C[9];                /* carrier -> load */
-    double w[3];                /* absolute angular velocity */
+    /* hot: read by every pass over the loads (factor, apply, rows) */
+    double inv_m;
+    double invI[9];             /* inverse inertia, carrier coordinates */
     double rho[3];              /* pole from the load's centre of mass */
     double r0[3];               /* pole from the carrier's centre of mass */
-    double vrel[3];             /* relative velocity of the pole */
-    double wrel[3];             /* relative angular velocity, C_iᵀω_i − ω_0 */
     double a_lin[3], a_ang[3];  /* free accelerations, no friction */
     double cv[3], cw[3];        /* velocity terms c_iv, c_iω of (3.2), (3.3) */
     int nv, nw;                 /* held directions (rows of Bv, Bw) */
-    double Bv[9], Bw[9];
     int nfv, nfw;               /* orthonormal bases of the free directions */
-    double Fv[9], Fw[9];
     int has_friction;
+    gx_joint_type type;
+    /* warm: layout, reports, energies */
+    double m;
+    double I[9];                /* inertia, carrier coordinates */
+    double C[9];                /* carrier -> load */
+    double w[3];                /* absolute angular velocity */
+    double vrel[3];             /* relative velocity of the pole */
+    double wrel[3];             /* relative angular velocity, C_iᵀω_i − ω_0 */
+    double Bv[9], Bw[9];
+    double Fv[9], Fw[9];
     double mu, rf;
+    char *name;
 } gx_load;
 
 struct gx_system {
@@ -161,6 +165,7 @@ void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const do
 void gx_normals(const struct gx_system *sys, const struct gx_work *w, double *N);
 void gx_stack_xs(const struct gx_system *sys, const struct gx_work *w, double *xs);
 double gx_min_delta_z(const struct gx_system *sys, struct gx_work *w, double *by_body);
+double gx_delta_z_of(const struct gx_system *sys, const double *dq, double *by_body);
 void gx_record_iteration(const struct gx_system *sys, struct gx_work *w, int k, int has_rel, double rel);
 
 /* friction.c: the friction iteration of one round */

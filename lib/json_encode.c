@@ -306,6 +306,8 @@ static void diagnostics(out *o, const gx_diagnostics *d)
     PUT(o, ",");
     knum(o, "residual", d->residual);
     PUT(o, ",");
+    knum(o, "backward_error", d->backward_error);
+    PUT(o, ",");
     knum(o, "constraint_violation", d->constraint_violation);
     PUT(o, ",");
     knum(o, "condition_estimate", d->condition_estimate);

@@ -164,28 +164,36 @@ static int grow(jp_parser *P, void **base, void *inline_base, size_t *cap, size_
 
 /* ---------------------------------------------------------------- errors */
 
-/* Length of the valid UTF-8 sequence with lead byte p[0] >= 0x80, or 0. */
-static inline size_t utf8_seq(const uchar *p, const uchar *end)
+/* Length of the valid UTF-8 sequence with lead byte p[0] >= 0x80; 0 if it
+   is invalid, -1 if it is a valid beginning cut by end. */
+static inline int utf8_seq(const uchar *p, const uchar *end)
 {
-    unsigned c = p[0];
-    size_t avail = (size_t)(end - p);
+    unsigned c = p[0], lo = 0x80, hi = 0xBF;
+    int need;
     if (c < 0xC2) return 0;
-    if (c < 0xE0) return avail >= 2 && (p[1] & 0xC0) == 0x80 ? 2 : 0;
-    if (c < 0xF0) {
-        if (avail < 3) return 0;
-        unsigned c1 = p[1];
-        if (c == 0xE0 ? (c1 < 0xA0 || c1 > 0xBF) : c == 0xED ? (c1 < 0x80 || c1 > 0x9F) : (c1 & 0xC0) != 0x80)
-            return 0;
-        return (p[2] & 0xC0) == 0x80 ? 3 : 0;
+    if (c < 0xE0) {
+        need = 2;
+    } else if (c < 0xF0) {
+        need = 3;
+        if (c == 0xE0) lo = 0xA0; /* overlong */
+        if (c == 0xED) hi = 0x9F; /* surrogates */
+    } else if (c < 0xF5) {
+        need = 4;
+        if (c == 0xF0) lo = 0x90; /* overlong */
+        if (c == 0xF4) hi = 0x8F; /* beyond U+10FFFF */
+    } else {
+        return 0;
     }
-    if (c < 0xF5) {
-        if (avail < 4) return 0;
-        unsigned c1 = p[1];
-        if (c == 0xF0 ? (c1 < 0x90 || c1 > 0xBF) : c == 0xF4 ? (c1 < 0x80 || c1 > 0x8F) : (c1 & 0xC0) != 0x80)
-            return 0;
-        return (p[2] & 0xC0) == 0x80 && (p[3] & 0xC0) == 0x80 ? 4 : 0;
+    size_t avail = (size_t)(end - p);
+    if (avail >= (size_t)need) {
+        if (p[1] < lo || p[1] > hi) return 0;
+        if (need > 2 && (p[2] & 0xC0) != 0x80) return 0;
+        if (need > 3 && (p[3] & 0xC0) != 0x80) return 0;
+        return need;
     }
-    return 0;
+    if (avail > 1 && (p[1] < lo || p[1] > hi)) return 0;
+    if (avail > 2 && (p[2] & 0xC0) != 0x80) return 0;
+    return -1;
 }
 
 /* The bytes [a, b) for an error text: the last SNIP_MAX of them at most
@@ -202,12 +210,12 @@ static void snippet(char *out, size_t outsz, const uchar *a, const uchar *b)
     }
     while (a < b && o + 5 < outsz) {
         uchar c = *a;
-        size_t k;
+        int k;
         if (c >= 0x20 && c < 0x7F) {
             out[o++] = (char)c;
             a++;
-        } else if (c >= 0x80 && (k = utf8_seq(a, b)) != 0) {
-            memcpy(out + o, a, k);
+        } else if (c >= 0x80 && (k = utf8_seq(a, b)) > 0) {
+            memcpy(out + o, a, (size_t)k);
             o += k;
             a += k;
         } else {
@@ -425,8 +433,11 @@ static const uchar *parse_string(jp_parser *P, const uchar *q, const char **out,
         } else if (c < 0x20) {
             return fail(P, p, q, p + 1, "control character 0x%x", (unsigned)c);
         } else {
-            size_t k = utf8_seq(p, end);
-            if (!k) return fail(P, p, q, p, "unable to decode byte 0x%x", (unsigned)c);
+            int k = utf8_seq(p, end);
+            if (k <= 0) {
+                if (k < 0) return fail(P, end, q, end, "premature end of input");
+                return fail(P, p, q, p, "unable to decode byte 0x%x", (unsigned)c);
+            }
             p += k;
         }
     }
@@ -884,6 +895,7 @@ jp_doc *jp_parse_with(const char *buf, size_t len, const jp_allocator *a, jp_err
         P.al.alloc = std_alloc;
         P.al.release = std_release;
     }
+    if (!buf && !len) buf = "";
     P.beg = (const uchar *)buf;
     P.end = buf ? (const uchar *)buf + len : NULL;
     P.err = err;

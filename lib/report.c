@@ -166,26 +166,29 @@ double gx_energy_s(const struct gx_system *sys, const double *q)
     return S;
 }
 
-/* ½ bᵀx, ½ xᵀAx, ‖Ax − b‖/‖b‖ and max |J q̈ + c| of the state in w. */
+/* ½ bᵀx, ½ xᵀAx, ‖Ax − b‖/‖b‖, the backward error and max |J q̈ + c| of the
+   state in w, from one pass: Ax − b is J q̈ + c, since q̈ = a + 𝓜⁻¹Jᵀx. */
 static void fill_diagnostics(const struct gx_system *sys, struct gx_work *w, gx_diagnostics *d)
 {
     gx_layout *L = &w->lay;
     size_t n = L->n_rows;
-    gx_apply_pole_forces(sys, L, w->x, NULL, NULL, 0, w->dq);
-    gx_rows_of(sys, L, w->dq, 0, w->tmp);        /* A x */
-    gx_rows_of(sys, L, w->q, 1, w->tmp2);        /* J q̈ + c */
-    double bx = 0, xax = 0, res = 0, bn = 0, viol = 0;
+    gx_rows_of(sys, L, w->q, 1, w->tmp2);
+    double bx = 0, rx = 0, res = 0, bn = 0, xn = 0, viol = 0;
     for (size_t r = 0; r < n; r++) {
+        double v = w->tmp2[r];
         bx += w->b[r] * w->x[r];
-        xax += w->x[r] * w->tmp[r];
-        res += (w->tmp[r] - w->b[r]) * (w->tmp[r] - w->b[r]);
+        rx += v * w->x[r];
+        res += v * v;
         bn += w->b[r] * w->b[r];
-        if (fabs(w->tmp2[r]) > viol) viol = fabs(w->tmp2[r]);
+        xn += w->x[r] * w->x[r];
+        if (fabs(v) > viol) viol = fabs(v);
     }
     d->constraint_rows = (int)n;
     d->half_b_Ainv_b = 0.5 * bx;
-    d->half_x_A_x = 0.5 * xax;
+    d->half_x_A_x = 0.5 * (bx + rx);
     d->residual = bn > 0 ? sqrt(res / bn) : sqrt(res);
+    double den = (n ? w->fac.anorm : 0) * sqrt(xn) + sqrt(bn);
+    d->backward_error = den > 0 ? sqrt(res) / den : sqrt(res);
     d->constraint_violation = viol;
     d->condition_estimate = w->cond;
     d->smallest_pivot = n ? w->fac.min_pivot : 0.0;
@@ -204,24 +207,6 @@ static void fill_friction(const struct gx_system *sys, const struct gx_work *w, 
     f->rounds = cr->rounds;
     f->n_history = f->active && w->record ? w->n_iter : 0;
     f->history = f->n_history ? w->iters : NULL;
-}
-
-/* Normwise backward error ‖b − Ax‖ / (‖A‖‖x‖ + ‖b‖) of the state in w: what
-   rounding cost the solve, whatever the size of b. */
-static double backward_error(const struct gx_system *sys, struct gx_work *w)
-{
-    gx_layout *L = &w->lay;
-    size_t n = L->n_rows;
-    if (!n) return 0;
-    gx_rows_of(sys, L, w->q, 1, w->tmp2);   /* J q̈ + c = Ax − b */
-    double r = 0, x = 0, b = 0;
-    for (size_t k = 0; k < n; k++) {
-        r += w->tmp2[k] * w->tmp2[k];
-        x += w->x[k] * w->x[k];
-        b += w->b[k] * w->b[k];
-    }
-    double den = w->fac.anorm * sqrt(x) + sqrt(b);
-    return den > 0 ? sqrt(r) / den : sqrt(r);
 }
 
 static void config_warnings(gx_solution *s, const gx_config_result *cr, double cond, double berr, const char *when)
@@ -305,7 +290,9 @@ static int separation(const struct gx_system *sys, gx_solution *s, gx_error *err
         sp->relative[k].load = sp->released[k];
         gx_rel_acc(sys, sp->released[k], w->q, 1, sp->relative[k].linear, sp->relative[k].angular);
     }
-    config_warnings(s, &cr, w->cond, backward_error(sys, w), "after release: ");
+    gx_diagnostics after;
+    fill_diagnostics(sys, w, &after);
+    config_warnings(s, &cr, w->cond, after.backward_error, "after release: ");
     return 0;
 }
 
@@ -366,7 +353,7 @@ gx_code gx_solve(const gx_system *sys, gx_solution *s, gx_error *err)
     s->min_delta_z = gx_min_delta_z(sys, w, s->delta_z_by_body);
     fill_diagnostics(sys, w, &s->diagnostics);
     fill_friction(sys, w, &cr, &s->friction);
-    config_warnings(s, &cr, w->cond, backward_error(sys, w), "");
+    config_warnings(s, &cr, w->cond, s->diagnostics.backward_error, "");
     if (sys->opt.include_matrix && include_matrix(sys, s)) {
         gx_fail(err, GX_INTERNAL, "", "out of memory");
         return err->code;

@@ -50,12 +50,12 @@ int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w)
     gx_rows_of(sys, L, w->af, 1, w->b);
     for (size_t r = 0; r < n; r++) w->x[r] = w->b[r] = -w->b[r];
     gx_factor_solve(&w->fac, sys, L, w->x);
-    gx_apply_pole_forces(sys, L, w->x, w->Pf, w->Qf, 1, w->q);
+    gx_apply_pole_forces(sys, L, w->x, Pf, Qf, 1, w->q);
     if (n == 0) return 0;
     /* The residual is looked at whatever the condition estimate: the structured
        (Woodbury) route is not backward stable, and at estimates of only 1e3–1e5
-       its residual can be 1e3 times rounding. Below 1e6, refine only when the
-       residual exceeds 1e-14 ‖b‖. */
+       its residual can be 1e3 times rounding. Refine while the residual exceeds
+       1e-14 ‖b‖ and each step still gains a factor of 2. */
     double bn = 0;
     for (size_t r = 0; r < n; r++) bn += w->b[r] * w->b[r];
     double prev = INFINITY;
@@ -63,7 +63,7 @@ int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w)
         gx_rows_of(sys, L, w->q, 1, w->r);
         double rn = 0;
         for (size_t r = 0; r < n; r++) { w->r[r] = -w->r[r]; rn += w->r[r] * w->r[r]; }
-        if (step == 0 && w->cond < 1e6 && rn <= 1e-28 * bn) break;
+        if (rn <= 1e-28 * bn) break;
         if (!(rn < prev * 0.25) || rn == 0) break;
         prev = rn;
         gx_factor_solve(&w->fac, sys, L, w->r);
@@ -88,9 +88,15 @@ void gx_stack_xs(const struct gx_system *sys, const struct gx_work *w, double *x
 double gx_min_delta_z(const struct gx_system *sys, struct gx_work *w, double *by_body)
 {
     gx_apply_pole_forces(sys, &w->lay, w->x, NULL, NULL, 0, w->dq);
+    return gx_delta_z_of(sys, w->dq, by_body);
+}
+
+/* The same from Δq̈ = q̈ − a already at hand. */
+double gx_delta_z_of(const struct gx_system *sys, const double *dq, double *by_body)
+{
     double total = 0;
     for (size_t b = 0; b <= sys->n; b++) {
-        const double *d = w->dq + 6 * b;
+        const double *d = dq + 6 * b;
         double m = b ? sys->loads[b - 1].m : sys->m0;
         const double *I = b ? sys->loads[b - 1].I : sys->I0;
         double Iw[3];
