@@ -5,6 +5,9 @@
  *   - the Soyuz-like example: decode / solve / encode shares
  * Usage: bench [--quick] [--max-loads N] [--soyuz FILE]
  *        bench --profile L K     (K structured solves of the L-load system, for perf/callgrind)
+ *        bench --emit L FILE     (the L-load system as a request document)
+ * With build/peer/simbody_peer built (make test-peer), the table also times
+ * Simbody on the same systems (its --time mode) and prints the ratio.
  */
 #include "gaussrx.h"
 
@@ -108,6 +111,108 @@ static gx_system_def make_system(size_t L, int friction)
     return d;
 }
 
+static void put_num(FILE *f, double v)
+{
+    char b[40];
+    gx_format_double(v, b);
+    fputs(b, f);
+}
+
+static void put_vec(FILE *f, const char *key, const double *v)
+{
+    fprintf(f, "\"%s\":[", key);
+    for (int k = 0; k < 3; k++) {
+        if (k) fputc(',', f);
+        put_num(f, v[k]);
+    }
+    fputc(']', f);
+}
+
+static void put_body(FILE *f, const gx_body_def *b)
+{
+    fputs("\"mass\":", f);
+    put_num(f, b->mass);
+    fputs(",\"inertia\":[", f);
+    for (int r = 0; r < 3; r++) {
+        if (r) fputc(',', f);
+        fputc('[', f);
+        for (int c = 0; c < 3; c++) {
+            if (c) fputc(',', f);
+            put_num(f, b->inertia[r][c]);
+        }
+        fputc(']', f);
+    }
+    fputs("],", f);
+    if (b->has_angular_velocity) { put_vec(f, "angular_velocity", b->angular_velocity); fputc(',', f); }
+    fputs("\"active\":{", f);
+    put_vec(f, "force", b->force);
+    fputc(',', f);
+    put_vec(f, "moment", b->moment);
+    fputc('}', f);
+}
+
+/* The bench's system as a request document, for other engines to time. */
+static void emit(const gx_system_def *d, FILE *f)
+{
+    fputs("{\"carrier\":{", f);
+    put_body(f, &d->carrier);
+    fputs("},\"loads\":[", f);
+    for (size_t i = 0; i < d->n_loads; i++) {
+        const gx_load_def *ld = &d->loads[i];
+        if (i) fputc(',', f);
+        fprintf(f, "{\"name\":\"%s\",", ld->body.name);
+        put_body(f, &ld->body);
+        fputs(",\"orientation\":{\"quaternion\":[", f);
+        for (int k = 0; k < 4; k++) {
+            if (k) fputc(',', f);
+            put_num(f, ld->quaternion[k]);
+        }
+        fprintf(f, "]},\"joint\":{\"type\":\"%s\",\"pole\":{", gx_joint_type_name(ld->joint.type));
+        put_vec(f, "load", ld->joint.pole_load);
+        fputc(',', f);
+        put_vec(f, "carrier", ld->joint.pole_carrier);
+        fputs("},", f);
+        put_vec(f, "axis", ld->joint.axis);
+        fputc(',', f);
+        put_vec(f, "relative_velocity", ld->joint.relative_velocity);
+        fputs("}}", f);
+    }
+    fputs("],", f);
+    put_vec(f, "gravity", d->gravity);
+    fputs("}\n", f);
+}
+
+static const char *simbody_peer = "build/peer/simbody_peer";
+
+/* Seconds per Simbody solve of the same system, or NaN without the peer. */
+static double time_simbody(const gx_system_def *d)
+{
+    FILE *probe = fopen(simbody_peer, "rb");
+    if (!probe) return NAN;
+    fclose(probe);
+    char path[] = "/tmp/gaussrx-bench-XXXXXX";
+    int fd = mkstemp(path);
+    if (fd < 0) return NAN;
+    FILE *f = fdopen(fd, "w");
+    emit(d, f);
+    fclose(f);
+    long k = d->n_loads >= 1024 ? 22 : d->n_loads >= 64 ? 220 : 22000;
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "%s --time %ld %s", simbody_peer, k, path);
+    FILE *p = popen(cmd, "r");
+    double t = NAN;
+    char line[512];
+    if (p) {
+        while (fgets(line, sizeof line, p)) {
+            char *at = strstr(line, "\"seconds_per_solve\":");
+            if (at) t = strtod(at + strlen("\"seconds_per_solve\":"), NULL);
+        }
+        pclose(p);
+    }
+    remove(path);
+    return t;
+}
+
 static void free_def(gx_system_def *d)
 {
     for (size_t i = 0; i < d->n_loads; i++) free((char *)d->loads[i].body.name);
@@ -154,13 +259,15 @@ typedef struct row {
     double t_dense, t_struct, t_fric;
     double bytes_per_load;
     double violation;
+    double t_simbody;
 } row;
 
 static row measure(size_t L, int with_dense, int reps, double min_s)
 {
-    row r = {L, NAN, NAN, NAN, NAN, NAN};
+    row r = {L, NAN, NAN, NAN, NAN, NAN, NAN};
     gx_error err;
     gx_system_def d = make_system(L, 0);
+    if (L <= 4096) r.t_simbody = time_simbody(&d);
     size_t h0 = heap_in_use();
     d.options.solver = GX_SOLVER_STRUCTURED;
     gx_system *sys = gx_system_new(&d, &err);
@@ -254,6 +361,15 @@ int main(int argc, char **argv)
     size_t max_loads = 1000000;
     int quick = 0;
     const char *soyuz = "examples/soyuz.json";
+    if (argc == 4 && !strcmp(argv[1], "--emit")) {
+        gx_system_def d = make_system(strtoul(argv[2], NULL, 10), 0);
+        FILE *f = fopen(argv[3], "w");
+        if (!f) { perror(argv[3]); return 1; }
+        emit(&d, f);
+        fclose(f);
+        free_def(&d);
+        return 0;
+    }
     if (argc == 4 && !strcmp(argv[1], "--profile")) {
         gx_system_def d = make_system(strtoul(argv[2], NULL, 10), 0);
         gx_error err;
@@ -275,8 +391,8 @@ int main(int argc, char **argv)
     }
     static const size_t sizes[] = {1, 4, 16, 64, 256, 1024, 4096, 16384, 65536, 262144, 1000000};
     printf("gaussrx %s bench: medians of repeated runs in one process (seconds per solve)\n", GX_VERSION);
-    printf("%9s %12s %12s %12s %10s %12s %12s %10s\n", "L", "dense", "structured", "dense/str", "us/load",
-           "5 friction", "B/load", "violation");
+    printf("%9s %12s %12s %10s %10s %12s %10s %12s %10s\n", "L", "dense", "structured", "dense/str", "us/load",
+           "5 friction", "B/load", "simbody", "simb/str");
     row rows[16];
     int nr = 0;
     for (size_t k = 0; k < sizeof sizes / sizeof *sizes && sizes[k] <= max_loads; k++) {
@@ -285,13 +401,17 @@ int main(int argc, char **argv)
         int reps = L >= 65536 ? 5 : 11;
         row r = measure(L, dense, reps, L >= 65536 ? 0.0 : (quick ? 0.002 : 0.01));
         rows[nr++] = r;
-        char dstr[16] = "-", ratio[16] = "-";
+        char dstr[16] = "-", ratio[16] = "-", sstr[16] = "-", sratio[16] = "-";
         if (!isnan(r.t_dense)) {
             snprintf(dstr, sizeof dstr, "%.3e", r.t_dense);
             snprintf(ratio, sizeof ratio, "%.1f", r.t_dense / r.t_struct);
         }
-        printf("%9zu %12s %12.3e %12s %10.4f %12.3e %12.0f %10.1e\n", L, dstr, r.t_struct, ratio,
-               1e6 * r.t_struct / (double)L, r.t_fric, r.bytes_per_load, r.violation);
+        if (!isnan(r.t_simbody)) {
+            snprintf(sstr, sizeof sstr, "%.3e", r.t_simbody);
+            snprintf(sratio, sizeof sratio, "%.1f", r.t_simbody / r.t_struct);
+        }
+        printf("%9zu %12s %12.3e %10s %10.4f %12.3e %10.0f %12s %10s\n", L, dstr, r.t_struct, ratio,
+               1e6 * r.t_struct / (double)L, r.t_fric, r.bytes_per_load, sstr, sratio);
         fflush(stdout);
     }
     /* fitted exponent of the structured time over L >= 256 */
