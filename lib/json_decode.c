@@ -1,13 +1,26 @@
-/* The request codec (request-format.md): jansson's tree into a
+/* The request codec (request-format.md): the parsed tree (jsonp.c) into a
    gx_system_def, with the schema's rules — types, required and unknown
-   fields — reported by JSON pointer, then gx_system_new() for the physics. */
+   fields — reported by JSON pointer, then gx_system_new() for the physics.
+   jsonp rather than jansson: parsing was 80 % of a request (make bench). */
 #include "internal.h"
 
-#include <jansson.h>
+#include "jsonp.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+
+static inline int is_type(const jp_value *v, jp_type t) { return v && v->type == t; }
+static inline int is_object(const jp_value *v) { return is_type(v, JP_OBJECT); }
+static inline int is_array(const jp_value *v) { return is_type(v, JP_ARRAY); }
+static inline int is_number(const jp_value *v) { return is_type(v, JP_NUMBER); }
+static inline int is_string(const jp_value *v) { return is_type(v, JP_STRING); }
+static inline int is_boolean(const jp_value *v) { return is_type(v, JP_TRUE) || is_type(v, JP_FALSE); }
+static inline int is_true(const jp_value *v) { return is_type(v, JP_TRUE); }
+static inline size_t count(const jp_value *v) { return v ? v->n : 0; }
+static inline double number(const jp_value *v) { return v->u.num; }
+static inline const char *text(const jp_value *v) { return v->u.str; }
 
 typedef struct dec {
     gx_error *err;
@@ -58,11 +71,10 @@ static int fail(dec *d, const char *what)
 }
 
 /* Only the listed keys: a misspelt "gravty" must not pass silently. */
-static int only_keys(dec *d, json_t *obj, const char *const *keys)
+static int only_keys(dec *d, const jp_value *obj, const char *const *keys)
 {
-    const char *k;
-    json_t *v;
-    json_object_foreach(obj, k, v) {
+    for (uint32_t m = 0; m < obj->n; m++) {
+        const char *k = obj->u.members[m].key;
         int ok = 0;
         for (const char *const *p = keys; *p; p++)
             if (!strcmp(*p, k)) { ok = 1; break; }
@@ -76,43 +88,43 @@ static int only_keys(dec *d, json_t *obj, const char *const *keys)
     return 0;
 }
 
-static int get_number(dec *d, json_t *v, double *out)
+static int get_number(dec *d, const jp_value *v, double *out)
 {
-    if (!json_is_number(v)) return fail(d, "must be a number");
-    *out = json_number_value(v);
+    if (!is_number(v)) return fail(d, "must be a number");
+    *out = number(v);
     return 0;
 }
 
-static int get_vec(dec *d, json_t *v, double *out, size_t n)
+static int get_vec(dec *d, const jp_value *v, double *out, size_t n)
 {
-    if (!json_is_array(v) || json_array_size(v) != n) {
+    if (!is_array(v) || count(v) != n) {
         char what[48];
         snprintf(what, sizeof what, "must be an array of %zu numbers", n);
         return fail(d, what);
     }
     for (size_t i = 0; i < n; i++) {
         size_t s = push_index(d, i);
-        if (get_number(d, json_array_get(v, i), out + i)) return -1;
+        if (get_number(d, jp_at(v, i), out + i)) return -1;
         pop(d, s);
     }
     return 0;
 }
 
-static int get_mat3(dec *d, json_t *v, double (*m)[3])
+static int get_mat3(dec *d, const jp_value *v, double (*m)[3])
 {
-    if (!json_is_array(v) || json_array_size(v) != 3) return fail(d, "must be 3 rows of 3 numbers");
+    if (!is_array(v) || count(v) != 3) return fail(d, "must be 3 rows of 3 numbers");
     for (size_t i = 0; i < 3; i++) {
         size_t s = push_index(d, i);
-        if (get_vec(d, json_array_get(v, i), m[i], 3)) return -1;
+        if (get_vec(d, jp_at(v, i), m[i], 3)) return -1;
         pop(d, s);
     }
     return 0;
 }
 
 /* Field helpers: look up key, push it, run, pop. */
-#define FIELD(d, obj, key, var) json_t *var = json_object_get(obj, key)
+#define FIELD(d, obj, key, var) const jp_value *var = jp_get(obj, key)
 
-static int opt_vec(dec *d, json_t *obj, const char *key, double *out, int *present)
+static int opt_vec(dec *d, const jp_value *obj, const char *key, double *out, int *present)
 {
     FIELD(d, obj, key, v);
     if (present) *present = v != NULL;
@@ -123,9 +135,9 @@ static int opt_vec(dec *d, json_t *obj, const char *key, double *out, int *prese
     return rc;
 }
 
-static int need(dec *d, json_t *obj, const char *key, json_t **out)
+static int need(dec *d, const jp_value *obj, const char *key, const jp_value **out)
 {
-    *out = json_object_get(obj, key);
+    *out = jp_get(obj, key);
     if (*out) return 0;
     size_t s = push_key(d, key);
     fail(d, "required field missing");
@@ -133,30 +145,30 @@ static int need(dec *d, json_t *obj, const char *key, json_t **out)
     return -1;
 }
 
-static int get_object(dec *d, json_t *v, const char *const *keys)
+static int get_object(dec *d, const jp_value *v, const char *const *keys)
 {
-    if (!json_is_object(v)) return fail(d, "must be an object");
+    if (!is_object(v)) return fail(d, "must be an object");
     return only_keys(d, v, keys);
 }
 
-static int get_inertia(dec *d, json_t *v, double (*I)[3])
+static int get_inertia(dec *d, const jp_value *v, double (*I)[3])
 {
     memset(I, 0, 9 * sizeof(double));
-    if (json_is_array(v) && json_array_size(v) == 3 && json_is_number(json_array_get(v, 0))) {
+    if (is_array(v) && count(v) == 3 && is_number(jp_at(v, 0))) {
         double diag[3];
         if (get_vec(d, v, diag, 3)) return -1;
         for (int k = 0; k < 3; k++) I[k][k] = diag[k];
         return 0;
     }
-    if (!json_is_array(v) || json_array_size(v) != 3) return fail(d, "must be 3 numbers (diagonal) or 3 rows of 3 numbers");
+    if (!is_array(v) || count(v) != 3) return fail(d, "must be 3 numbers (diagonal) or 3 rows of 3 numbers");
     return get_mat3(d, v, I);
 }
 
-static int get_pair(dec *d, json_t *body, const char *key, const char *k1, const char *k2, double *v1, double *v2)
+static int get_pair(dec *d, const jp_value *body, const char *key, const char *k1, const char *k2, double *v1, double *v2)
 {
     static const char *const active_keys[] = {"force", "moment", NULL};
     static const char *const free_keys[] = {"linear", "angular", NULL};
-    json_t *v = json_object_get(body, key);
+    const jp_value *v = jp_get(body, key);
     size_t s = push_key(d, key);
     int rc = get_object(d, v, !strcmp(k1, "force") ? active_keys : free_keys) || opt_vec(d, v, k1, v1, NULL) ||
              opt_vec(d, v, k2, v2, NULL);
@@ -164,21 +176,21 @@ static int get_pair(dec *d, json_t *body, const char *key, const char *k1, const
     return rc;
 }
 
-static int get_body(dec *d, json_t *v, gx_body_def *b, int is_load)
+static int get_body(dec *d, const jp_value *v, gx_body_def *b, int is_load)
 {
     static const char *const carrier_keys[] = {"name", "mass", "inertia", "angular_velocity", "active",
                                                "free_acceleration", NULL};
     static const char *const load_keys[] = {"name", "mass", "inertia", "angular_velocity", "active",
                                             "free_acceleration", "orientation", "joint", NULL};
     if (get_object(d, v, is_load ? load_keys : carrier_keys)) return -1;
-    json_t *x;
-    if ((x = json_object_get(v, "name")) || is_load) {
+    const jp_value *x;
+    if ((x = jp_get(v, "name")) || is_load) {
         if (need(d, v, "name", &x)) return -1;
         size_t s = push_key(d, "name");
-        if (!json_is_string(x)) return fail(d, "must be a string");
-        if (!json_string_length(x)) return fail(d, "must not be empty");
-        if (strlen(json_string_value(x)) != json_string_length(x)) return fail(d, "must not contain NUL");
-        b->name = json_string_value(x);
+        if (!is_string(x)) return fail(d, "must be a string");
+        if (!count(x)) return fail(d, "must not be empty");
+        if (strlen(text(x)) != count(x)) return fail(d, "must not contain NUL");
+        b->name = text(x);
         pop(d, s);
     }
     if (need(d, v, "mass", &x)) return -1;
@@ -190,7 +202,7 @@ static int get_body(dec *d, json_t *v, gx_body_def *b, int is_load)
     if (get_inertia(d, x, b->inertia)) return -1;
     pop(d, s);
     if (opt_vec(d, v, "angular_velocity", b->angular_velocity, &b->has_angular_velocity)) return -1;
-    json_t *act = json_object_get(v, "active"), *fa = json_object_get(v, "free_acceleration");
+    const jp_value *act = jp_get(v, "active"), *fa = jp_get(v, "free_acceleration");
     if (act && fa) {
         s = push_key(d, "free_acceleration");
         return fail(d, "give either \"active\" or \"free_acceleration\", not both");
@@ -201,11 +213,11 @@ static int get_body(dec *d, json_t *v, gx_body_def *b, int is_load)
     return 0;
 }
 
-static int get_orientation(dec *d, json_t *v, gx_load_def *ld)
+static int get_orientation(dec *d, const jp_value *v, gx_load_def *ld)
 {
     static const char *const q_keys[] = {"quaternion", NULL};
-    if (json_is_object(v)) {
-        json_t *q;
+    if (is_object(v)) {
+        const jp_value *q;
         if (only_keys(d, v, q_keys) || need(d, v, "quaternion", &q)) return -1;
         size_t s = push_key(d, "quaternion");
         if (get_vec(d, q, ld->quaternion, 4)) return -1;
@@ -213,45 +225,45 @@ static int get_orientation(dec *d, json_t *v, gx_load_def *ld)
         ld->orientation_kind = GX_ORIENTATION_QUATERNION;
         return 0;
     }
-    if (!json_is_array(v)) return fail(d, "must be 3 rows of 3 numbers or {\"quaternion\": [w, x, y, z]}");
+    if (!is_array(v)) return fail(d, "must be 3 rows of 3 numbers or {\"quaternion\": [w, x, y, z]}");
     ld->orientation_kind = GX_ORIENTATION_MATRIX;
     return get_mat3(d, v, ld->orientation);
 }
 
-static int get_directions(dec *d, json_t *obj, const char *key, double (*out)[3], int *n)
+static int get_directions(dec *d, const jp_value *obj, const char *key, double (*out)[3], int *n)
 {
-    json_t *v = json_object_get(obj, key);
+    const jp_value *v = jp_get(obj, key);
     *n = 0;
     if (!v) return 0;
     size_t s = push_key(d, key);
-    if (!json_is_array(v) || json_array_size(v) > 3) return fail(d, "must be an array of 0 to 3 directions");
-    for (size_t k = 0; k < json_array_size(v); k++) {
+    if (!is_array(v) || count(v) > 3) return fail(d, "must be an array of 0 to 3 directions");
+    for (size_t k = 0; k < count(v); k++) {
         size_t s2 = push_index(d, k);
-        if (get_vec(d, json_array_get(v, k), out[k], 3)) return -1;
+        if (get_vec(d, jp_at(v, k), out[k], 3)) return -1;
         pop(d, s2);
     }
-    *n = (int)json_array_size(v);
+    *n = (int)count(v);
     pop(d, s);
     return 0;
 }
 
-static int joint_type(dec *d, json_t *v, gx_joint_type *t)
+static int joint_type(dec *d, const jp_value *v, gx_joint_type *t)
 {
-    if (!json_is_string(v)) return fail(d, "must be a string");
+    if (!is_string(v)) return fail(d, "must be a string");
     for (int k = 0; k < GX_JOINT_TYPE_COUNT; k++)
-        if (!strcmp(json_string_value(v), gx_joint_type_name((gx_joint_type)k))) { *t = (gx_joint_type)k; return 0; }
+        if (!strcmp(text(v), gx_joint_type_name((gx_joint_type)k))) { *t = (gx_joint_type)k; return 0; }
     return fail(d, "must be one of fixed, spherical, revolute, prismatic, cylindrical, planar, custom");
 }
 
-static int get_friction(dec *d, json_t *v, gx_joint_def *j)
+static int get_friction(dec *d, const jp_value *v, gx_joint_def *j)
 {
     static const char *const keys[] = {"coefficient", "radius", NULL};
-    json_t *x;
+    const jp_value *x;
     if (get_object(d, v, keys) || need(d, v, "coefficient", &x)) return -1;
     size_t s = push_key(d, "coefficient");
     if (get_number(d, x, &j->friction_coefficient)) return -1;
     pop(d, s);
-    if ((x = json_object_get(v, "radius"))) {
+    if ((x = jp_get(v, "radius"))) {
         s = push_key(d, "radius");
         if (get_number(d, x, &j->friction_radius)) return -1;
         pop(d, s);
@@ -260,12 +272,12 @@ static int get_friction(dec *d, json_t *v, gx_joint_def *j)
     return 0;
 }
 
-static int get_joint(dec *d, json_t *v, gx_joint_def *j)
+static int get_joint(dec *d, const jp_value *v, gx_joint_def *j)
 {
     static const char *const keys[] = {"type", "pole", "axis", "constrained", "relative_velocity", "friction", NULL};
     static const char *const pole_keys[] = {"load", "carrier", NULL};
     static const char *const con_keys[] = {"translation", "rotation", NULL};
-    json_t *x, *y;
+    const jp_value *x, *y;
     if (get_object(d, v, keys) || need(d, v, "type", &x)) return -1;
     size_t s = push_key(d, "type");
     if (joint_type(d, x, &j->type)) return -1;
@@ -278,7 +290,7 @@ static int get_joint(dec *d, json_t *v, gx_joint_def *j)
     pop(d, s);
     if (opt_vec(d, v, "axis", j->axis, &j->has_axis) || opt_vec(d, v, "relative_velocity", j->relative_velocity, NULL))
         return -1;
-    x = json_object_get(v, "constrained");
+    x = jp_get(v, "constrained");
     if (j->type == GX_JOINT_CUSTOM && need(d, v, "constrained", &x)) return -1;
     if (x) {
         s = push_key(d, "constrained");
@@ -289,7 +301,7 @@ static int get_joint(dec *d, json_t *v, gx_joint_def *j)
         if (j->n_translation + j->n_rotation == 0) return fail(d, "needs at least one direction in all");
         pop(d, s);
     }
-    if ((x = json_object_get(v, "friction"))) {
+    if ((x = jp_get(v, "friction"))) {
         s = push_key(d, "friction");
         if (get_friction(d, x, j)) return -1;
         pop(d, s);
@@ -297,11 +309,11 @@ static int get_joint(dec *d, json_t *v, gx_joint_def *j)
     return 0;
 }
 
-static int get_load(dec *d, json_t *v, gx_load_def *ld)
+static int get_load(dec *d, const jp_value *v, gx_load_def *ld)
 {
     gx_load_def_init(ld);
     if (get_body(d, v, &ld->body, 1)) return -1;
-    json_t *x = json_object_get(v, "orientation");
+    const jp_value *x = jp_get(v, "orientation");
     if (x) {
         size_t s = push_key(d, "orientation");
         if (get_orientation(d, x, ld)) return -1;
@@ -314,37 +326,37 @@ static int get_load(dec *d, json_t *v, gx_load_def *ld)
     return 0;
 }
 
-static int enum_of(dec *d, json_t *v, const char *const *names, int *out, const char *what)
+static int enum_of(dec *d, const jp_value *v, const char *const *names, int *out, const char *what)
 {
-    if (!json_is_string(v)) return fail(d, "must be a string");
+    if (!is_string(v)) return fail(d, "must be a string");
     for (int k = 0; names[k]; k++)
-        if (!strcmp(names[k], json_string_value(v))) { *out = k; return 0; }
+        if (!strcmp(names[k], text(v))) { *out = k; return 0; }
     return fail(d, what);
 }
 
-static int get_friction_options(dec *d, json_t *v, gx_options *o)
+static int get_friction_options(dec *d, const jp_value *v, gx_options *o)
 {
     static const char *const keys[] = {"tolerance", "max_iterations", "method", NULL};
     static const char *const methods[] = {"accelerated", "fixed_point", NULL};
     if (get_object(d, v, keys)) return -1;
-    json_t *x;
+    const jp_value *x;
     size_t s;
-    if ((x = json_object_get(v, "tolerance"))) {
+    if ((x = jp_get(v, "tolerance"))) {
         s = push_key(d, "tolerance");
         if (get_number(d, x, &o->friction_tolerance)) return -1;
         if (!(o->friction_tolerance > 0)) return fail(d, "must be > 0");
         pop(d, s);
     }
-    if ((x = json_object_get(v, "max_iterations"))) {
+    if ((x = jp_get(v, "max_iterations"))) {
         s = push_key(d, "max_iterations");
         /* JSON has one number type: 100.0 is the integer 100, as JSON Schema reads it */
-        double it = json_is_number(x) ? json_number_value(x) : 0.5;
-        if (!json_is_number(x) || it != floor(it)) return fail(d, "must be an integer");
+        double it = is_number(x) ? number(x) : 0.5;
+        if (!is_number(x) || it != floor(it)) return fail(d, "must be an integer");
         if (it < 1 || it > 10000) return fail(d, "must be 1 to 10000");
         o->friction_max_iterations = (int)it;
         pop(d, s);
     }
-    if ((x = json_object_get(v, "method"))) {
+    if ((x = jp_get(v, "method"))) {
         int m;
         s = push_key(d, "method");
         if (enum_of(d, x, methods, &m, "must be \"fixed_point\" or \"accelerated\"")) return -1;
@@ -354,22 +366,22 @@ static int get_friction_options(dec *d, json_t *v, gx_options *o)
     return 0;
 }
 
-static int get_release(dec *d, json_t *v, gx_options *o, const char ***names)
+static int get_release(dec *d, const jp_value *v, gx_options *o, const char ***names)
 {
-    if (json_is_string(v)) {
-        if (strcmp(json_string_value(v), "all")) return fail(d, "must be \"all\" or a list of load names");
+    if (is_string(v)) {
+        if (strcmp(text(v), "all")) return fail(d, "must be \"all\" or a list of load names");
         o->release_all = 1;
         return 0;
     }
-    if (!json_is_array(v) || json_array_size(v) == 0) return fail(d, "must be \"all\" or a non-empty list of load names");
-    size_t n = json_array_size(v);
+    if (!is_array(v) || count(v) == 0) return fail(d, "must be \"all\" or a non-empty list of load names");
+    size_t n = count(v);
     *names = calloc(n, sizeof **names);
     if (!*names) { gx_fail(d->err, GX_INTERNAL, "", "out of memory"); return -1; }
     for (size_t k = 0; k < n; k++) {
-        json_t *x = json_array_get(v, k);
+        const jp_value *x = jp_at(v, k);
         size_t s = push_index(d, k);
-        if (!json_is_string(x) || !json_string_length(x)) return fail(d, "must be a non-empty load name");
-        (*names)[k] = json_string_value(x);
+        if (!is_string(x) || !count(x)) return fail(d, "must be a non-empty load name");
+        (*names)[k] = text(x);
         pop(d, s);
     }
     o->n_release = n;
@@ -377,51 +389,51 @@ static int get_release(dec *d, json_t *v, gx_options *o, const char ***names)
     return 0;
 }
 
-static int get_options(dec *d, json_t *v, gx_options *o, const char ***names)
+static int get_options(dec *d, const jp_value *v, gx_options *o, const char ***names)
 {
     static const char *const keys[] = {"friction", "solver", "release", "include_matrix", NULL};
     static const char *const solvers[] = {"auto", "dense", "structured", NULL};
     if (get_object(d, v, keys)) return -1;
-    json_t *x;
+    const jp_value *x;
     size_t s;
-    if ((x = json_object_get(v, "friction"))) {
+    if ((x = jp_get(v, "friction"))) {
         s = push_key(d, "friction");
         if (get_friction_options(d, x, o)) return -1;
         pop(d, s);
     }
-    if ((x = json_object_get(v, "solver"))) {
+    if ((x = jp_get(v, "solver"))) {
         int k;
         s = push_key(d, "solver");
         if (enum_of(d, x, solvers, &k, "must be \"auto\", \"dense\" or \"structured\"")) return -1;
         o->solver = (gx_solver_kind)k;
         pop(d, s);
     }
-    if ((x = json_object_get(v, "release"))) {
+    if ((x = jp_get(v, "release"))) {
         s = push_key(d, "release");
         if (get_release(d, x, o, names)) return -1;
         pop(d, s);
     }
-    if ((x = json_object_get(v, "include_matrix"))) {
+    if ((x = jp_get(v, "include_matrix"))) {
         s = push_key(d, "include_matrix");
-        if (!json_is_boolean(x)) return fail(d, "must be true or false");
-        o->include_matrix = json_is_true(x);
+        if (!is_boolean(x)) return fail(d, "must be true or false");
+        o->include_matrix = is_true(x);
         pop(d, s);
     }
     return 0;
 }
 
-static int decode_def(dec *d, json_t *root, const gx_limits *lim, gx_system_def *def, const char ***names)
+static int decode_def(dec *d, const jp_value *root, const gx_limits *lim, gx_system_def *def, const char ***names)
 {
     static const char *const keys[] = {"carrier", "loads", "gravity", "options", NULL};
-    json_t *x;
+    const jp_value *x;
     if (get_object(d, root, keys) || need(d, root, "carrier", &x)) return -1;
     size_t s = push_key(d, "carrier");
     if (get_body(d, x, &def->carrier, 0)) return -1;
     pop(d, s);
     if (need(d, root, "loads", &x)) return -1;
     s = push_key(d, "loads");
-    if (!json_is_array(x)) return fail(d, "must be an array of loads");
-    size_t n = json_array_size(x);
+    if (!is_array(x)) return fail(d, "must be an array of loads");
+    size_t n = count(x);
     if (n == 0) return fail(d, "must hold at least one load");
     if (lim && lim->max_loads && n > lim->max_loads) {
         gx_fail(d->err, GX_TOO_LARGE, d->ptr, "/loads: %zu loads is more than the limit of %zu", n, lim->max_loads);
@@ -432,12 +444,12 @@ static int decode_def(dec *d, json_t *root, const gx_limits *lim, gx_system_def 
     def->n_loads = n;
     for (size_t i = 0; i < n; i++) {
         size_t s2 = push_index(d, i);
-        if (get_load(d, json_array_get(x, i), &def->loads[i])) return -1;
+        if (get_load(d, jp_at(x, i), &def->loads[i])) return -1;
         pop(d, s2);
     }
     pop(d, s);
     if (opt_vec(d, root, "gravity", def->gravity, NULL)) return -1;
-    if ((x = json_object_get(root, "options"))) {
+    if ((x = jp_get(root, "options"))) {
         s = push_key(d, "options");
         if (get_options(d, x, &def->options, names)) return -1;
         pop(d, s);
@@ -445,7 +457,7 @@ static int decode_def(dec *d, json_t *root, const gx_limits *lim, gx_system_def 
     return 0;
 }
 
-static gx_system *decode_tree(json_t *root, const gx_limits *lim, gx_error *err)
+static gx_system *decode_tree(const jp_value *root, const gx_limits *lim, gx_error *err)
 {
     dec d = {err, "", 0};
     gx_system_def def;
@@ -458,16 +470,15 @@ static gx_system *decode_tree(json_t *root, const gx_limits *lim, gx_error *err)
     return sys;
 }
 
-static json_t *parse(const char *json, size_t len, gx_error *err)
+static jp_doc *parse(const char *json, size_t len, gx_error *err)
 {
-    json_error_t je;
-    /* any JSON value parses: a bare string is a schema error (422), not malformed JSON */
-    json_t *root = json_loadb(json, len, JSON_REJECT_DUPLICATES | JSON_DECODE_ANY, &je);
-    if (!root) {
-        gx_fail(err, GX_MALFORMED_JSON, "", "%s", je.text);
-        if (err) { err->line = je.line > 0 ? je.line : 1; err->column = je.column > 0 ? je.column : 1; }
+    jp_error je;
+    jp_doc *doc = json ? jp_parse(json, len, &je) : NULL;
+    if (!doc) {
+        gx_fail(err, GX_MALFORMED_JSON, "", "%s", json ? je.text : "no document");
+        if (err) { err->line = json && je.line > 0 ? je.line : 1; err->column = json && je.column > 0 ? je.column : 1; }
     }
-    return root;
+    return doc;
 }
 
 gx_system *gx_decode(const char *json, size_t len, const gx_limits *lim, gx_error *err)
@@ -475,16 +486,16 @@ gx_system *gx_decode(const char *json, size_t len, const gx_limits *lim, gx_erro
     gx_error local;
     if (!err) err = &local;
     gx_error_clear(err);
-    json_t *root = parse(json, len, err);
-    if (!root) return NULL;
-    gx_system *sys = decode_tree(root, lim, err);
-    json_decref(root);
+    jp_doc *doc = parse(json, len, err);
+    if (!doc) return NULL;
+    gx_system *sys = decode_tree(jp_root(doc), lim, err);
+    jp_free(doc);
     return sys;
 }
 
 struct gx_batch {
-    json_t *root;
-    json_t *cases;
+    jp_doc *doc;
+    const jp_value *cases;
 };
 
 gx_batch *gx_batch_parse(const char *json, size_t len, gx_error *err)
@@ -492,42 +503,42 @@ gx_batch *gx_batch_parse(const char *json, size_t len, gx_error *err)
     gx_error local;
     if (!err) err = &local;
     gx_error_clear(err);
-    json_t *root = parse(json, len, err);
-    if (!root) return NULL;
+    jp_doc *doc = parse(json, len, err);
+    if (!doc) return NULL;
     dec d = {err, "", 0};
     static const char *const keys[] = {"cases", NULL};
-    json_t *cases = NULL;
-    if (get_object(&d, root, keys) || need(&d, root, "cases", &cases)) { json_decref(root); return NULL; }
-    if (!json_is_array(cases)) {
+    const jp_value *root = jp_root(doc), *cases = NULL;
+    if (get_object(&d, root, keys) || need(&d, root, "cases", &cases)) { jp_free(doc); return NULL; }
+    if (!is_array(cases)) {
         push_key(&d, "cases");
         fail(&d, "must be an array of request documents");
-        json_decref(root);
+        jp_free(doc);
         return NULL;
     }
     gx_batch *b = malloc(sizeof *b);
-    if (!b) { json_decref(root); gx_fail(err, GX_INTERNAL, "", "out of memory"); return NULL; }
-    b->root = root;
+    if (!b) { jp_free(doc); gx_fail(err, GX_INTERNAL, "", "out of memory"); return NULL; }
+    b->doc = doc;
     b->cases = cases;
     return b;
 }
 
-size_t gx_batch_count(const gx_batch *b) { return b ? json_array_size(b->cases) : 0; }
+size_t gx_batch_count(const gx_batch *b) { return b ? count(b->cases) : 0; }
 
 gx_system *gx_batch_decode_case(const gx_batch *b, size_t i, const gx_limits *lim, gx_error *err)
 {
     gx_error local;
     if (!err) err = &local;
     gx_error_clear(err);
-    if (!b || i >= json_array_size(b->cases)) {
+    if (!b || i >= count(b->cases)) {
         gx_fail(err, GX_INTERNAL, "", "no such case");
         return NULL;
     }
-    return decode_tree(json_array_get(b->cases, i), lim, err);
+    return decode_tree(jp_at(b->cases, i), lim, err);
 }
 
 void gx_batch_free(gx_batch *b)
 {
     if (!b) return;
-    json_decref(b->root);
+    jp_free(b->doc);
     free(b);
 }
