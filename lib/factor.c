@@ -81,12 +81,20 @@ static inline void fwd_rows6(const double *l, int n, double (*z)[6])
 /* trace(D⁻¹) = ‖L⁻¹‖_F² from the Cholesky factor: it bounds ‖D⁻¹‖₂. */
 static double inv_trace(const double *l, int n)
 {
-    double z[6][6] = {{0}};
-    for (int i = 0; i < n; i++) z[i][i] = 1.0;
-    fwd_rows6(l, n, z);
+    /* column c of L⁻¹ starts at row c: substitute only below it */
     double t = 0;
-    for (int i = 0; i < n; i++)
-        for (int k = 0; k <= i; k++) t += z[i][k] * z[i][k];
+    for (int c = 0; c < n; c++) {
+        double z[6];
+        z[c] = l[6 * c + c];
+        t += z[c] * z[c];
+        for (int i = c + 1; i < n; i++) {
+            const double *li = l + 6 * i;
+            double s = 0;
+            for (int k = c; k < i; k++) s -= li[k] * z[k];
+            z[i] = s * li[i];
+            t += z[i] * z[i];
+        }
+    }
     return t;
 }
 
@@ -121,8 +129,17 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx
         const gx_load *ld = &sys->loads[i];
         double *D = F->Ld + 36 * i;
         gx_load_rows(sys, L, i, g, h);
+        /* D = G 𝓜_i⁻¹ Gᵀ: the angular parts p_a of the rows times I⁻¹ once per row,
+           the linear parts (translation rows only) scaled by 1/m */
+        double ip[6][3];
+        int nt = L->ntr[i];
+        for (int a = 0; a < n; a++) m3_mul_v(ip[a], ld->invI, g[a] + 3);
         for (int a = 0; a < n; a++)
-            for (int b = 0; b <= a; b++) D[6 * a + b] = D[6 * b + a] = gx_wdot(ld->inv_m, ld->invI, g[a], g[b]);
+            for (int b = 0; b <= a; b++) {
+                double v = v3_dot(g[a] + 3, ip[b]);
+                if (a < nt) v += ld->inv_m * v3_dot(g[a], g[b]);
+                D[6 * a + b] = D[6 * b + a] = v;
+            }
         for (int a = 0; a < n; a++) {
             double row = 0.0, wh[6];
             for (int b = 0; b < n; b++) row += fabs(D[6 * a + b]);
