@@ -82,6 +82,17 @@ static void kint(out *o, const char *k, long v)
     put(o, t, (size_t)n);
 }
 
+/* line and column are known only for malformed JSON: null otherwise */
+static void kint_or_null(out *o, const char *k, int v)
+{
+    if (v > 0) {
+        kint(o, k, v);
+    } else {
+        key(o, k);
+        PUT(o, "null");
+    }
+}
+
 static void kstr(out *o, const char *k, const char *v)
 {
     key(o, k);
@@ -432,22 +443,10 @@ int gx_encode_error(const gx_error *err, long index, int pretty, gx_buf *b)
     kstr(&o, "message", err->message);
     PUT(&o, ",");
     kstr(&o, "pointer", err->pointer);
-    PUT(&o, ",\"line\":");
-    if (err->line > 0) {
-        char t[16];
-        int n = snprintf(t, sizeof t, "%d", err->line);
-        put(&o, t, (size_t)n);
-    } else {
-        PUT(&o, "null");
-    }
-    PUT(&o, ",\"column\":");
-    if (err->column > 0) {
-        char t[16];
-        int n = snprintf(t, sizeof t, "%d", err->column);
-        put(&o, t, (size_t)n);
-    } else {
-        PUT(&o, "null");
-    }
+    PUT(&o, ",");
+    kint_or_null(&o, "line", err->line);
+    PUT(&o, ",");
+    kint_or_null(&o, "column", err->column);
     PUT(&o, "}}");
     return finish(&o, from, pretty);
 }
