@@ -53,11 +53,14 @@ struct gxd_http {
 
 static atomic_long g_in_flight;
 static atomic_long g_parked;       /* connections suspended for a batch */
+static atomic_long g_replying;     /* replies queued, not yet completed */
 static atomic_int g_draining;
 
 long gxd_http_in_flight(void) { return atomic_load(&g_in_flight); }
 
 long gxd_http_parked(void) { return atomic_load(&g_parked); }
+
+long gxd_http_replying(void) { return atomic_load(&g_replying); }
 
 static uint64_t now_ns(void)
 {
@@ -126,7 +129,9 @@ static enum MHD_Result send_reply(conn *c)
     enum MHD_Result ret = MHD_queue_response(c->mhd, (unsigned)c->rp.status, r);
     if (own)
         MHD_destroy_response(r);
-    c->queued = 1;
+    if (ret == MHD_YES)
+        atomic_fetch_add(&g_replying, 1);
+    c->queued = ret == MHD_YES;
     c->bytes_out = f ? f->len : c->out.len;
     return ret;
 }
@@ -263,9 +268,12 @@ static enum MHD_Result on_access(void *cls, struct MHD_Connection *mc, const cha
     if (c->ready)
         return send_reply(c);
     if (c->rp.job) {                      /* resumed: the batch is done */
-        atomic_fetch_sub(&g_parked, 1);
         gxd_route_finish(&c->rp);
-        return send_reply(c);
+        enum MHD_Result ret = send_reply(c);
+        /* Only now: a drain waiting for parked == 0, then replying == 0, must
+           not slip between the two. */
+        atomic_fetch_sub(&g_parked, 1);
+        return ret;
     }
     return body_done(c, url, method);
 }
@@ -313,6 +321,8 @@ static void on_completed(void *cls, struct MHD_Connection *mc, void **req_cls,
         log_request(c, duration, toe);
     trim(&c->body);
     trim(&c->out);
+    if (c->queued)
+        atomic_fetch_sub(&g_replying, 1);
     atomic_fetch_sub(&g_in_flight, 1);
 }
 

@@ -24,6 +24,8 @@ void gxd_http_quiesce(gxd_http *h);
 long gxd_http_in_flight(void);
 /* Connections suspended while their batch is solved (resumed: no longer). */
 long gxd_http_parked(void);
+/* Replies queued and not yet fully sent. */
+long gxd_http_replying(void);
 /* Close every connection and free. No connection may be suspended. */
 void gxd_http_stop(gxd_http *h);
 

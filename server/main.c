@@ -87,24 +87,28 @@ static double now_s(void)
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
-/* In-flight requests finish, up to the deadline or a second signal; then the
-   batches still queued are cut short, and their connections resumed, since
-   MHD must not be stopped with a connection suspended. */
-static void drain(const sigset_t *set, gxd_pool *pool, unsigned timeout_s)
+/* In-flight requests finish, up to the deadline or a second signal. Then the
+   batches still queued are cut short (503) and their connections resumed, as
+   MHD must not be stopped with a connection suspended, and the replies already
+   queued get up to the inactivity timeout to go out (another signal: not). */
+static void drain(const sigset_t *set, gxd_pool *pool, const gxd_config *cfg)
 {
-    double deadline = now_s() + timeout_s;
-    while (gxd_http_in_flight() > 0 && now_s() < deadline)
-        if (next_signal(set, 10) > 0)
-            break;
+    double deadline = now_s() + cfg->shutdown_timeout;
+    int hurry = 0;
+    while (gxd_http_in_flight() > 0 && now_s() < deadline && !hurry)
+        hurry = next_signal(set, 10) > 0;
     long left = gxd_http_in_flight();
-    if (left > 0) {
-        char msg[96];
-        snprintf(msg, sizeof msg, "%ld requests still in flight are cut short", left);
-        gxd_log_msg("warn", "drain", msg);
-    }
+    if (left == 0)
+        return;
+    char msg[96];
+    snprintf(msg, sizeof msg, "%ld requests still in flight are cut short", left);
+    gxd_log_msg("warn", "drain", msg);
     gxd_pool_cancel(pool);
-    while (gxd_http_parked() > 0)
-        next_signal(set, 10);
+    deadline = now_s() + cfg->timeout;
+    int stop = 0;
+    while (gxd_http_parked() > 0 ||
+           (gxd_http_replying() > 0 && !stop && (cfg->timeout == 0 || now_s() < deadline)))
+        stop |= next_signal(set, 10) > 0;
 }
 
 static int serve(const gxd_config *cfg, unsigned long fds, const sigset_t *set)
@@ -132,7 +136,7 @@ static int serve(const gxd_config *cfg, unsigned long fds, const sigset_t *set)
     gxd_line_int(&l, "in_flight", gxd_http_in_flight());
     gxd_line_end(&l);
     gxd_http_quiesce(h);
-    drain(set, pool, cfg->shutdown_timeout);
+    drain(set, pool, cfg);
     gxd_http_stop(h);
     gxd_pool_free(pool);
     gxd_routes_free();
