@@ -236,7 +236,8 @@ void gxd_config_usage(FILE *out)
             "usage: gaussrxd [OPTION...]\n"
             "HTTP daemon computing joint reactions by Gauss's principle.\n"
             "Endpoints: POST /v1/solve, POST /v1/solve/batch, GET /v1/schema/request,\n"
-            "GET /v1/schema/response, GET /openapi.json, GET /healthz, GET /metrics.\n\n"
+            "GET /v1/schema/response, GET /openapi.json, GET /healthz, GET /metrics;\n"
+            "GET / is the workbench page (its assets are built in).\n\n"
             "Options (each also read from the environment variable shown; a flag wins):\n");
     for (size_t i = 0; i < N_OPTS; i++) {
         const opt *o = &OPTS[i];

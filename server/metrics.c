@@ -9,7 +9,8 @@
 
 static const char *const ENDPOINT_NAMES[GXD_EP_COUNT] = {
     "/v1/solve",         "/v1/solve/batch", "/v1/schema/request", "/v1/schema/response",
-    "/openapi.json",     "/healthz",        "/metrics",           "other",
+    "/openapi.json",     "/healthz",        "/metrics",           "workbench",
+    "other",
 };
 
 const char *gxd_endpoint_name(gxd_endpoint ep)

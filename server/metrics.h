@@ -18,6 +18,7 @@ typedef enum gxd_endpoint {
     GXD_EP_OPENAPI,
     GXD_EP_HEALTHZ,
     GXD_EP_METRICS,
+    GXD_EP_WORKBENCH,          /* GET / and its assets */
     GXD_EP_OTHER,              /* unknown paths */
     GXD_EP_COUNT
 } gxd_endpoint;

@@ -9,6 +9,9 @@
 
 static const char JSON_TYPE[] = "application/json";
 static const char PROMETHEUS_TYPE[] = "text/plain; version=0.0.4; charset=utf-8";
+static const char HTML_TYPE[] = "text/html; charset=utf-8";
+static const char JS_TYPE[] = "text/javascript; charset=utf-8";
+static const char CSS_TYPE[] = "text/css; charset=utf-8";
 
 static gxd_routes_config g_cfg;
 static gxd_fixed_reply g_fixed[GXD_FIXED_COUNT];
@@ -20,6 +23,13 @@ static void set_fixed(gxd_fixed id, int status, const char *body, size_t len)
 {
     g_fixed[id] = (gxd_fixed_reply){.status = status, .content_type = JSON_TYPE,
                                     .body = body, .len = len};
+}
+
+/* An embedded file, 200. */
+static void set_asset(gxd_fixed id, const char *type, const unsigned char *body, size_t len)
+{
+    set_fixed(id, 200, (const char *)body, len);
+    g_fixed[id].content_type = type;
 }
 
 /* An error reply whose body is the library's error encoding, once. */
@@ -65,6 +75,19 @@ int gxd_routes_init(const gxd_routes_config *cfg)
     set_fixed(GXD_FIXED_SCHEMA_RESPONSE, 200, (const char *)gxd_embed_response_schema,
               gxd_embed_response_schema_len);
     set_fixed(GXD_FIXED_OPENAPI, 200, (const char *)gxd_embed_openapi, gxd_embed_openapi_len);
+    set_asset(GXD_FIXED_WWW_INDEX, HTML_TYPE, gxd_embed_www_index, gxd_embed_www_index_len);
+    set_asset(GXD_FIXED_WWW_APP, JS_TYPE, gxd_embed_www_app, gxd_embed_www_app_len);
+    set_asset(GXD_FIXED_WWW_STYLE, CSS_TYPE, gxd_embed_www_style, gxd_embed_www_style_len);
+    set_asset(GXD_FIXED_EXAMPLE_SOYUZ, JSON_TYPE, gxd_embed_example_soyuz,
+              gxd_embed_example_soyuz_len);
+    set_asset(GXD_FIXED_EXAMPLE_ENERGIYA, JSON_TYPE, gxd_embed_example_energiya,
+              gxd_embed_example_energiya_len);
+    set_asset(GXD_FIXED_EXAMPLE_RAIL_STORE, JSON_TYPE, gxd_embed_example_rail_store,
+              gxd_embed_example_rail_store_len);
+    set_asset(GXD_FIXED_EXAMPLE_SOYUZ_SEPARATION, JSON_TYPE, gxd_embed_example_soyuz_separation,
+              gxd_embed_example_soyuz_separation_len);
+    set_asset(GXD_FIXED_EXAMPLE_RAIL_RELEASE, JSON_TYPE, gxd_embed_example_rail_release,
+              gxd_embed_example_rail_release_len);
     if (build_errors() != 0) {
         gxd_routes_free();
         return -1;
@@ -215,6 +238,15 @@ static const route ROUTES[] = {
     {"/openapi.json", GXD_EP_OPENAPI, 0, GXD_FIXED_OPENAPI, NULL},
     {"/healthz", GXD_EP_HEALTHZ, 0, GXD_FIXED_HEALTHZ, NULL},
     {"/metrics", GXD_EP_METRICS, 0, GXD_FIXED_NONE, metrics},
+    {"/", GXD_EP_WORKBENCH, 0, GXD_FIXED_WWW_INDEX, NULL},
+    {"/app.js", GXD_EP_WORKBENCH, 0, GXD_FIXED_WWW_APP, NULL},
+    {"/style.css", GXD_EP_WORKBENCH, 0, GXD_FIXED_WWW_STYLE, NULL},
+    {"/examples/soyuz.json", GXD_EP_WORKBENCH, 0, GXD_FIXED_EXAMPLE_SOYUZ, NULL},
+    {"/examples/energiya.json", GXD_EP_WORKBENCH, 0, GXD_FIXED_EXAMPLE_ENERGIYA, NULL},
+    {"/examples/rail-store.json", GXD_EP_WORKBENCH, 0, GXD_FIXED_EXAMPLE_RAIL_STORE, NULL},
+    {"/examples/soyuz-separation.json", GXD_EP_WORKBENCH, 0, GXD_FIXED_EXAMPLE_SOYUZ_SEPARATION,
+     NULL},
+    {"/examples/rail-release.json", GXD_EP_WORKBENCH, 0, GXD_FIXED_EXAMPLE_RAIL_RELEASE, NULL},
 };
 
 static const route *find_route(const char *path)
