@@ -72,14 +72,22 @@ static void sb_fmt(sbuf *b, const char *fmt, ...)
     sb_add(b, tmp, (size_t)n);
 }
 
-static double now(void)
+/* CPU seconds of the process: the time limits below hold on a loaded machine too */
+static double cpu_now(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 static int quick(void) { return getenv("JSONP_QUICK") != NULL; }
+
+/* fails if a step took more than limit CPU seconds (not with JSONP_QUICK: valgrind) */
+static void time_limit(double t0, double limit, const char *what)
+{
+    double dt = cpu_now() - t0;
+    if (!quick() && dt > limit) fail_msg("%s took %.3f s of CPU", what, dt);
+}
 
 /* jp_parse on a heap copy of exactly n bytes */
 static jp_doc *parse_exact(const char *s, size_t n, jp_error *e)
@@ -890,7 +898,7 @@ static void test_numbers(void **state)
     for (int i = 0; i < 300000; i++) {
         char s[96];
         uint64_t u = tl_rng_u64(&r);
-        switch (i % 6) {
+        switch (i % 9) {
         case 0: {
             double x;
             do {
@@ -913,6 +921,22 @@ static void test_numbers(void **state)
         case 4: /* short decimals */
             snprintf(s, sizeof s, "-%llu.%03llu", (unsigned long long)(u % 100000), (unsigned long long)(u >> 40) % 1000);
             break;
+        case 6: /* 19 digits, any exponent */
+            snprintf(s, sizeof s, "%llu%se%d", (unsigned long long)(1000000000000000000ull + u % 9000000000000000000ull),
+                     u & 1 ? "" : ".0", (int)((u >> 20) % 680) - 360);
+            break;
+        case 7:
+        case 8: { /* near the middle of two neighbouring doubles */
+            double x;
+            do {
+                uint64_t v = tl_rng_u64(&r) >> (i % 2 ? 1 : 12);
+                memcpy(&x, &v, sizeof x);
+            } while (!isfinite(x) || x == 0);
+            double y = nextafter(x, INFINITY);
+            long double mid = ((long double)x + (long double)y) / 2;
+            snprintf(s, sizeof s, i % 2 ? "%.18Le" : "%.16Le", mid);
+            break;
+        }
         default: /* near overflow and underflow */
             snprintf(s, sizeof s, "%llu.%llue%d", (unsigned long long)(u % 10), (unsigned long long)(u >> 30),
                      u & 1 ? 308 : -(int)(320 + u % 10));
@@ -1197,14 +1221,13 @@ static void test_depth(void **state)
         memset(b.s, '[', deep[k]);
         memset(b.s + deep[k], ']', deep[k]);
         b.n = 2 * deep[k];
-        double t0 = now();
+        double t0 = cpu_now();
         assert_null(parse_exact(b.s, deep[k], &e));
         assert_string_equal(e.text, "maximum nesting depth reached near '['");
         assert_int_equal(e.column, JP_MAX_DEPTH + 1);
         assert_null(parse_exact(b.s, b.n, &e));
         assert_int_equal(e.position, JP_MAX_DEPTH);
-        double dt = now() - t0;
-        if (dt > 2.0) fail_msg("%zu-deep input took %.3f s", deep[k], dt);
+        time_limit(t0, 2.0, "a very deep input");
     }
     free(b.s);
 }
@@ -1279,23 +1302,21 @@ static void test_duplicates_large(void **state)
     sbuf b = {0};
     const int n = 100000;
     big_object(&b, n, -1, "member-");
-    double t0 = now();
+    double t0 = cpu_now();
     jp_doc *d = parse_exact(b.s, b.n, NULL);
-    double dt = now() - t0;
+    time_limit(t0, 1.0, "a 100k-member object");
     assert_non_null(d);
     assert_int_equal(jp_root(d)->n, n);
     assert_true(jp_get(jp_root(d), "member-99999")->u.num == 99999);
     assert_string_equal(jp_root(d)->u.members[54321].key, "member-54321");
     jp_free(d);
-    if (dt > 1.0) fail_msg("100k-member object took %.3f s", dt);
 
     jp_error e;
     big_object(&b, n, 12345, "member-");
-    t0 = now();
+    t0 = cpu_now();
     assert_null(parse_exact(b.s, b.n, &e));
-    dt = now() - t0;
+    time_limit(t0, 1.0, "a 100k-member object with a duplicate");
     assert_string_equal(e.text, "duplicate object key near '\"member-12345\"'");
-    if (dt > 1.0) fail_msg("100k-member object with a duplicate took %.3f s", dt);
     big_object(&b, n, 0, "");
     assert_null(parse_exact(b.s, b.n, &e));
     assert_string_equal(e.text, "duplicate object key near '\"0\"'");
@@ -1342,26 +1363,26 @@ static void test_big_string(void **state)
     s[0] = '"';
     for (size_t i = 0; i < n; i++) s[1 + i] = (char)('a' + i % 26);
     s[n + 1] = '"';
-    double t0 = now();
+    double t0 = cpu_now();
     jp_doc *d = parse_exact(s, n + 2, NULL);
-    double dt = now() - t0;
+    time_limit(t0, 1.0, "a 10 MB string");
     assert_non_null(d);
     assert_int_equal(jp_root(d)->type, JP_STRING);
     assert_int_equal(jp_root(d)->n, n);
     assert_int_equal(memcmp(jp_root(d)->u.str, s + 1, n), 0);
     assert_int_equal(jp_root(d)->u.str[n], 0);
     jp_free(d);
-    if (dt > 1.0) fail_msg("10 MB string took %.3f s", dt);
 
     /* escapes and multi-byte characters throughout; decoded like jansson */
     sbuf b = {0};
     sb_ch(&b, '"');
     while (b.n < n) sb_str(&b, "abc\\n\\u00e9\xC3\xA9\xE2\x82\xAC\\ud83d\\ude00\xF0\x9F\x98\x80 \\\"/\\/xyzxyzxyzxyzxyzxyzxyz");
     sb_ch(&b, '"');
-    t0 = now();
+    t0 = cpu_now();
+    d = parse_exact(b.s, b.n, NULL);
+    time_limit(t0, 1.0, "a 10 MB string with escapes");
+    jp_free(d);
     assert_true(agree(b.s, b.n, "10 MB escaped string"));
-    dt = now() - t0;
-    if (dt > 2.0) fail_msg("10 MB escaped string took %.3f s (both parsers)", dt);
     /* an error at the very end: its position, and the tail of the string near it */
     b.s[b.n - 1] = '\x01';
     jp_error e;
@@ -1507,7 +1528,7 @@ static double best_of(int reps, int iters, int which, const char *s, size_t n)
 {
     double best = 1e30;
     for (int r = 0; r < reps; r++) {
-        double t0 = now();
+        double t0 = cpu_now();
         for (int i = 0; i < iters; i++) {
             if (which) {
                 jp_doc *d = jp_parse(s, n, NULL);
@@ -1520,7 +1541,7 @@ static double best_of(int reps, int iters, int which, const char *s, size_t n)
                 json_decref(j);
             }
         }
-        double dt = (now() - t0) / iters;
+        double dt = (cpu_now() - t0) / iters;
         if (dt < best) best = dt;
     }
     return best;
@@ -1554,6 +1575,17 @@ static void test_benchmark(void **state)
     jp_doc *d = jp_parse(b.s, b.n, NULL);
     print_message("batch arena: %.2f MB\n", jp_doc_bytes(d) / 1e6);
     jp_free(d);
+    /* numbers as clients print them: 100k random doubles, shortest round trip (%.17g) */
+    tl_rng r;
+    tl_rng_seed(&r, 5);
+    b.n = 0;
+    sb_ch(&b, '[');
+    for (int i = 0; i < 100000; i++) sb_fmt(&b, "%s%.17g", i ? "," : "", tl_uniform(&r, -1e4, 1e4));
+    sb_ch(&b, ']');
+    bj = best_of(5, 3, 0, b.s, b.n);
+    bp = best_of(5, 3, 1, b.s, b.n);
+    print_message("100k %%.17g numbers (%.2f MB): jansson %.2f ms = %.0f MB/s, jsonp %.2f ms = %.0f MB/s: %.1fx\n",
+                  b.n / 1e6, bj * 1e3, b.n / bj / 1e6, bp * 1e3, b.n / bp / 1e6, bj / bp);
     free(b.s);
     free(s);
     assert_true(tj / tp >= 5.0);
