@@ -2,7 +2,7 @@
 # Integration tests of gaussrxd and gaussrx, end to end over HTTP with curl.
 #
 #   make integration                  (BUILD=build-san under make sanitize)
-#   BUILD=build bash tests/integration/run.sh
+#   BUILD=build bash tests/integration/run.sh [t_50_batch.sh ...]   (some only)
 #
 # Each t_*.sh is sourced in name order and runs its checks; the last line says
 # "N passed, N failed" and the exit status is 1 if anything failed.
@@ -46,7 +46,9 @@ trap cleanup EXIT
 # shellcheck source=tests/integration/lib.sh
 . "$TESTDIR/lib.sh"
 
-for t in "$TESTDIR"/t_*.sh; do
+if [ $# -gt 0 ]; then TESTS=("$@"); else TESTS=("$TESTDIR"/t_*.sh); fi
+for t in "${TESTS[@]}"; do
+    case $t in */*) ;; *) t=$TESTDIR/$t ;; esac
     # shellcheck disable=SC1090
     . "$t"
 done

@@ -62,6 +62,31 @@ check '... {"results":[]}' test "$(cat "$OUT/body")" = '{"results":[]}'
 stop_daemon
 check "SIGTERM: gaussrxd exits 0" test "$DSTATUS" = 0
 
+section "batch on one solver thread: one reused scratch solution"
+# Cases that shrink and grow (5, 3 with a release, 4 with two, 1, 5 loads) all
+# solved in turn on the one thread's gx_solution: each item must still be what
+# a fresh process (gaussrx solve) prints for its case.
+start_daemon reuse --solver-threads 1 || return 0
+REUSE="five-mixed friction-release release-two-of-four one-fixed five-mixed"
+python3 - "$FIXTURES" "$OUT" $REUSE <<'PY'
+import json, os, sys
+fixtures, out, names = sys.argv[1], sys.argv[2], sys.argv[3:]
+cases = [json.load(open(os.path.join(fixtures, n + ".request.json"))) for n in names]
+json.dump({"cases": cases}, open(os.path.join(out, "reuse.json"), "w"))
+PY
+i=0
+for name in $REUSE; do
+    "$GAUSSRX" solve "$FIXTURES/$name.request.json" > "$OUT/single-$i.json"
+    i=$((i + 1))
+done
+post /v1/solve/batch "$OUT/reuse.json"
+check "the batch is 200" status_is 200
+cp "$OUT/body" "$OUT/batch-result.json"
+count=$i
+check "... each item equals gaussrx solve of its case" items_match
+stop_daemon
+check "SIGTERM: gaussrxd exits 0" test "$DSTATUS" = 0
+
 section "batch queue full: --solver-threads 1 --batch-queue 1"
 start_daemon queue --solver-threads 1 --batch-queue 1 || return 0
 # A heavy batch: 16 cases of 2000 loads, seconds on one thread. It stays queued
