@@ -24,6 +24,7 @@ GAUSSRXD_WRAP=${GAUSSRXD_WRAP:-}
 TOP=$(git rev-parse --show-toplevel 2> /dev/null || echo "$ROOT")
 SHARED=${GAUSSRX_SHARED:-$TOP/../shared}
 FIXTURES=$SHARED/fixtures
+VERSION=$(sed -n 's/^#define GX_VERSION "\(.*\)"/\1/p' include/gaussrx.h)
 
 for f in "$GAUSSRXD" "$GAUSSRX"; do
     [ -x "$f" ] || { echo "missing $f: build first (make all)" >&2; exit 2; }

@@ -1,7 +1,6 @@
 # The command line: gaussrx and the flags of gaussrxd.
 
 section "gaussrx command line"
-VERSION=$(sed -n 's/^#define GX_VERSION "\(.*\)"/\1/p' include/gaussrx.h)
 ONE=$FIXTURES/one-fixed.request.json
 
 exit_is() { local want=$1; shift; "$@" > "$OUT/stdout" 2> "$OUT/stderr"; [ $? -eq "$want" ]; }
