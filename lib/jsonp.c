@@ -15,6 +15,7 @@
  */
 #include "jsonp.h"
 
+#include <errno.h>
 #include <float.h>
 #include <math.h>
 #include <stdarg.h>
@@ -486,8 +487,10 @@ static const uchar *parse_string(jp_parser *P, const uchar *q, const char **out,
 
 /* ---------------------------------------------------------------- numbers */
 
+#if FLT_EVAL_METHOD == 0
 static const double pow10_exact[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                        1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+#endif
 
 static inline int is_digit(uchar c) { return (unsigned)(c - '0') < 10; }
 
@@ -536,16 +539,16 @@ static inline int clz64(uint64_t x)
 #endif
 }
 
-static int eisel_lemire(uint64_t man, long e10, double *out)
+static int eisel_lemire(uint64_t man, int64_t e10, double *out)
 {
 #if DBL_MANT_DIG == 53 && DBL_MAX_EXP == 1024 && FLT_RADIX == 2
     if (e10 < POW10_MIN || e10 > POW10_MAX) return 0;
     int lz = clz64(man);
     man <<= lz;
     /* floor(e10 · log2(10)) without shifting a negative number */
-    long t = 217706L * e10;
-    long fl = t >= 0 ? t >> 16 : -((-t + 65535) >> 16);
-    long e2 = fl + 64 + 1023 - lz;
+    int64_t t = 217706 * e10;
+    int64_t fl = t >= 0 ? t >> 16 : -((-t + 65535) >> 16);
+    int64_t e2 = fl + 64 + 1023 - lz;
     const pow10_128_t *pw = &pow10_128[e10 - POW10_MIN];
     uint64_t xhi, xlo;
     mul64(man, pw->hi, &xhi, &xlo);
@@ -560,7 +563,7 @@ static int eisel_lemire(uint64_t man, long e10, double *out)
     }
     uint64_t msb = xhi >> 63;
     uint64_t mant = xhi >> (msb + 9);
-    e2 -= (long)(1 ^ msb);
+    e2 -= (int64_t)(1 ^ msb);
     if (xlo == 0 && (xhi & 0x1FF) == 0 && (mant & 3) == 1) return 0;
     mant += mant & 1;
     mant >>= 1;
@@ -588,7 +591,7 @@ static const uchar *parse_number(jp_parser *P, const uchar *p, jp_value *v)
     int neg = 0, integer = 1, many = 0;
     uint64_t m = 0; /* the first 19 significant digits */
     int nd = 0;     /* digits in m */
-    long e10 = 0;   /* from the fraction digits taken into m */
+    int64_t e10 = 0; /* from the fraction digits taken into m, and the exponent */
     if (*p == '-') {
         neg = 1;
         p++;
@@ -632,7 +635,7 @@ static const uchar *parse_number(jp_parser *P, const uchar *p, jp_value *v)
         int eneg = 0;
         if (p < end && (*p == '+' || *p == '-')) eneg = *p++ == '-';
         if (p == end || !is_digit(*p)) return fail(P, p, s, word_end(P, p - 1), "invalid number");
-        long x = 0;
+        int64_t x = 0;
         do {
             if (x < 100000) x = x * 10 + (*p - '0');
             p++;
@@ -657,7 +660,7 @@ static const uchar *parse_number(jp_parser *P, const uchar *p, jp_value *v)
             if (e10 > 22 && e10 <= 22 + 15) {
                 /* m · 10^(e10 − 22) still exact below 2^53, then one rounding */
                 uint64_t mm = m;
-                long k = e10 - 22;
+                int64_t k = e10 - 22;
                 while (k-- > 0 && mm <= (1ull << 53)) mm *= 10;
                 if (mm <= (1ull << 53)) {
                     d = (double)mm * 1e22;
@@ -679,7 +682,9 @@ static const uchar *parse_number(jp_parser *P, const uchar *p, jp_value *v)
         memcpy(buf, s, len);
         buf[len] = 0;
         char *ep;
+        int saved = errno;
         d = strtod(buf, &ep);
+        errno = saved;
         int bad = ep != buf + len;
         if (buf != local) P->al.release(P->al.ctx, buf);
         if (bad) return fail(P, s, s, p, "invalid number");
