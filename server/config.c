@@ -44,7 +44,9 @@ static const opt OPTS[] = {
     {"--max-loads", "GAUSSRX_MAX_LOADS", OPT_SIZE, OFF(max_loads), 0, 1ull << 40, "N",
      "most loads per request or batch case, 0 no limit; more is 413"},
     {"--timeout", "GAUSSRX_TIMEOUT", OPT_UINT, OFF(timeout), 0, 86400, "SECONDS",
-     "drop a connection idle this long; 0 never"},
+     "drop a connection idle this long, or this long sending a request's headers; 0 never"},
+    {"--request-timeout", "GAUSSRX_REQUEST_TIMEOUT", OPT_UINT, OFF(request_timeout), 0, 86400,
+     "SECONDS", "drop a connection this long sending a request's body; 0 never"},
     {"--shutdown-timeout", "GAUSSRX_SHUTDOWN_TIMEOUT", OPT_UINT, OFF(shutdown_timeout), 0, 86400,
      "SECONDS", "on SIGTERM/SIGINT, wait this long for in-flight requests"},
     {"--max-connections", "GAUSSRX_MAX_CONNECTIONS", OPT_UINT, OFF(max_connections), 1, 1000000,
@@ -82,6 +84,7 @@ static void set_defaults(gxd_config *cfg)
     cfg->max_body = 64 * MIB;
     cfg->max_loads = 100000;
     cfg->timeout = 30;
+    cfg->request_timeout = 120;
     cfg->shutdown_timeout = 30;
     cfg->max_connections = 1024;
     cfg->log_format = GXD_LOG_JSON;

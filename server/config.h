@@ -18,7 +18,9 @@ typedef struct gxd_config {
     unsigned batch_queue;          /* batches waiting for a solver thread before 503 */
     size_t max_body;               /* bytes */
     size_t max_loads;              /* per request / per batch case */
-    unsigned timeout;              /* seconds of inactivity before a connection is dropped */
+    unsigned timeout;              /* seconds idle, or sending a request's headers, before a
+                                      connection is dropped */
+    unsigned request_timeout;      /* seconds to send a request's body */
     unsigned shutdown_timeout;     /* seconds to let in-flight requests finish */
     unsigned max_connections;      /* more: the extra connections get 503 */
     gxd_log_format log_format;

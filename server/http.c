@@ -12,6 +12,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "deadline.h"
 #include "log.h"
 #include "metrics.h"
 #include "routes.h"
@@ -29,6 +30,7 @@
 typedef struct conn {
     struct MHD_Connection *mhd;
     gxd_http *http;
+    gxd_watch watch;               /* the deadline of the phase it is in */
     int shed;                      /* opened past --max-connections: 503 */
     gx_buf body, out;              /* reused by the connection's requests */
     /* the request in progress */
@@ -46,6 +48,8 @@ struct gxd_http {
     struct MHD_Daemon *daemon;
     MHD_socket listen_fd;          /* after quiesce: closed after stop */
     size_t max_body;
+    unsigned header_timeout, body_timeout;
+    gxd_deadlines *deadlines;
     unsigned soft_cap, hard_cap;
     unsigned port;
     struct MHD_Response *fixed[GXD_FIXED_COUNT];
@@ -193,7 +197,9 @@ static enum MHD_Result begin(struct MHD_Connection *mc, const char *url, const c
     } else {
         c->ready = gxd_route_head(&rq, &c->rp) == GXD_REPLY;
     }
-    return c->ready && has_body(mc, rq.content_length) ? send_reply(c) : MHD_YES;
+    int body = has_body(mc, rq.content_length);
+    gxd_watch_set(&c->watch, body && !c->ready ? c->http->body_timeout : 0);
+    return c->ready && body ? send_reply(c) : MHD_YES;
 }
 
 /* A declared length past max_body was refused before reading. A chunked body
@@ -233,6 +239,7 @@ static void wake(void *arg)
    the handler is then called once more and sends the results. */
 static enum MHD_Result body_done(conn *c, const char *url, const char *method)
 {
+    gxd_watch_set(&c->watch, 0);          /* solving is our time, not the client's */
     gxd_request rq = {
         .method = method,
         .path = url,
@@ -323,6 +330,7 @@ static void on_completed(void *cls, struct MHD_Connection *mc, void **req_cls,
     trim(&c->out);
     if (c->queued)
         atomic_fetch_sub(&g_replying, 1);
+    gxd_watch_set(&c->watch, c->http->header_timeout);   /* the next request's headers */
     atomic_fetch_sub(&g_in_flight, 1);
 }
 
@@ -333,18 +341,25 @@ static void on_connection(void *cls, struct MHD_Connection *mc, void **socket_co
     if (toe == MHD_CONNECTION_NOTIFY_STARTED) {
         long open = gxd_metrics_connection_opened();
         conn *c = calloc(1, sizeof *c);
-        if (c) {
+        const union MHD_ConnectionInfo *ci = MHD_get_connection_info(mc, MHD_CONNECTION_INFO_CONNECTION_FD);
+        if (c && ci) {
             c->mhd = mc;
             c->http = h;
             c->shed = open > (long)h->soft_cap;
             if (c->shed)
                 gxd_metrics_connection_shed();
+            gxd_watch_set(&c->watch, h->header_timeout);
+            gxd_watch_add(h->deadlines, &c->watch, ci->connect_fd);
+        } else {
+            free(c);
+            c = NULL;
         }
         *socket_context = c;              /* NULL: its requests are refused (MHD_NO) */
         return;
     }
     conn *c = *socket_context;
     if (c) {
+        gxd_watch_remove(h->deadlines, &c->watch);
         gx_buf_free(&c->body);
         gx_buf_free(&c->out);
         free(c);
@@ -405,7 +420,14 @@ gxd_http *gxd_http_start(const gxd_config *cfg, unsigned long fd_limit, char *er
         return NULL;
     }
     h->listen_fd = MHD_INVALID_SOCKET;
+    h->header_timeout = cfg->timeout;
+    h->body_timeout = cfg->request_timeout;
+    h->deadlines = gxd_deadlines_start();
     struct sockaddr_storage ss;
+    if (!h->deadlines) {
+        snprintf(err, errlen, "cannot start the deadline thread");
+        goto fail;
+    }
     if (resolve(cfg->listen, cfg->port, &ss, err, errlen) != 0)
         goto fail;
     h->max_body = cfg->max_body;
@@ -443,11 +465,18 @@ unsigned gxd_http_port(const gxd_http *h) { return h->port; }
 
 unsigned gxd_http_connection_cap(const gxd_http *h) { return h->soft_cap; }
 
+/* MHD_quiesce_daemon only stops accepting: the kernel would still complete
+   handshakes into the backlog, and reset those clients at exit. shutdown(2)
+   takes the socket out of LISTEN (new clients are refused at once) while its
+   descriptor stays open until MHD_stop_daemon, as MHD requires. */
 void gxd_http_quiesce(gxd_http *h)
 {
     atomic_store(&g_draining, 1);
-    if (h->daemon && h->listen_fd == MHD_INVALID_SOCKET)
+    if (h->daemon && h->listen_fd == MHD_INVALID_SOCKET) {
         h->listen_fd = MHD_quiesce_daemon(h->daemon);
+        if (h->listen_fd != MHD_INVALID_SOCKET)
+            shutdown(h->listen_fd, SHUT_RDWR);
+    }
 }
 
 void gxd_http_stop(gxd_http *h)
@@ -459,6 +488,7 @@ void gxd_http_stop(gxd_http *h)
     /* After MHD_stop_daemon: until then a worker may still poll it. */
     if (h->listen_fd != MHD_INVALID_SOCKET)
         close(h->listen_fd);
+    gxd_deadlines_stop(h->deadlines);     /* every connection has left its watch */
     for (int id = 0; id < GXD_FIXED_COUNT; id++)
         if (h->fixed[id])
             MHD_destroy_response(h->fixed[id]);

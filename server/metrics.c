@@ -43,7 +43,7 @@ static struct {
     atomic_uint_fast64_t bytes_in, bytes_out;
     atomic_uint_fast64_t solves_ok, solves_failed, loads, friction_iterations;
     atomic_long open_connections;
-    atomic_uint_fast64_t connections, connections_shed;
+    atomic_uint_fast64_t connections, connections_shed, connections_cut;
     atomic_long batch_queue;
     atomic_uint_fast64_t batches_rejected;
     double start_time;
@@ -105,6 +105,8 @@ void gxd_metrics_connection_closed(void)
 }
 
 void gxd_metrics_connection_shed(void) { add(&M.connections_shed, 1); }
+
+void gxd_metrics_connections_cut(unsigned n) { add(&M.connections_cut, n); }
 
 long gxd_metrics_open_connections(void)
 {
@@ -226,6 +228,9 @@ int gxd_metrics_render(gx_buf *out)
     rc |= counter(out, "gaussrx_connections_shed_total",
                   "Connections answered 503 for being past --max-connections.",
                   get(&M.connections_shed));
+    rc |= counter(out, "gaussrx_connections_cut_total",
+                  "Connections closed for sending a request's headers or body too slowly.",
+                  get(&M.connections_cut));
     rc |= gauge(out, "gaussrx_batch_queue_depth", "Batches waiting for a solver thread.",
                 (double)atomic_load_explicit(&M.batch_queue, memory_order_relaxed));
     rc |= counter(out, "gaussrx_batches_rejected_total", "Batches refused with 503 (queue full).",

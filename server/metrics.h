@@ -34,6 +34,7 @@ void gxd_metrics_init(void);      /* records the start time */
 long gxd_metrics_connection_opened(void);   /* returns the open count, this one included */
 void gxd_metrics_connection_closed(void);
 void gxd_metrics_connection_shed(void);
+void gxd_metrics_connections_cut(unsigned n);   /* past a request deadline */
 long gxd_metrics_open_connections(void);
 void gxd_metrics_batch_queue(long depth);
 void gxd_metrics_batch_rejected(void);
