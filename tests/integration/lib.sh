@@ -46,6 +46,11 @@ start_daemon() {
 # stop_daemon [SIGNAL]: signals DPID and waits; sets DSTATUS to its exit status.
 stop_daemon() {
     kill -"${1:-TERM}" "$DPID" 2> /dev/null
+    wait_daemon
+}
+
+# wait_daemon: waits for DPID (signalled already); sets DSTATUS.
+wait_daemon() {
     DSTATUS=0
     wait "$DPID" || DSTATUS=$?
 }

@@ -50,10 +50,10 @@ check "gaussrxd --version exits 0" exit_is 0 "$GAUSSRXD" --version
 check "gaussrxd --version prints $VERSION" stdout_has "gaussrxd $VERSION"
 check "gaussrxd --help exits 0" exit_is 0 "$GAUSSRXD" --help
 for flag in --listen --port --threads --solver-threads --batch-queue --max-body --max-loads \
-    --timeout --shutdown-timeout --max-connections --log-format --health-check; do
+    --timeout --request-timeout --shutdown-timeout --max-connections --log-format --health-check; do
     check "gaussrxd --help documents $flag" stdout_has "^  $flag"
 done
-for d in "default 127.0.0.1" "default 8080" "default 67108864" "default 100000" "default 30" \
+for d in "default 127.0.0.1" "default 8080" "default 67108864" "default 100000" "default 30" "default 120" \
     "default json" "default 1024" "online CPUs" "GAUSSRX_PORT"; do
     check "gaussrxd --help states '$d'" stdout_has "$d"
 done

@@ -10,7 +10,8 @@ check "SIGTERM: gaussrxd exits 0" test "$DSTATUS" = 0
 check "--health-check of a closed port exits 1" expect_fail "$GAUSSRXD" --health-check "http://127.0.0.1:$PORT/healthz"
 
 section "graceful stop"
-start_daemon stop-batch || return 0
+start_daemon stop-batch --solver-threads 1 || return 0
+# A batch that takes a few seconds on one solver thread.
 python3 - "$FIXTURES/five-mixed.request.json" "$OUT" <<'PY'
 import copy, json, os, sys
 d = json.load(open(sys.argv[1]))
@@ -20,7 +21,7 @@ for i in range(2000):
     load = copy.deepcopy(base[i % len(base)])
     load["name"] = "L%d" % i
     d["loads"].append(load)
-json.dump({"cases": [d] * 6}, open(os.path.join(sys.argv[2], "slow.json"), "w"))
+json.dump({"cases": [d] * 24}, open(os.path.join(sys.argv[2], "slow.json"), "w"))
 PY
 curl -s -o "$OUT/slow-result.json" -w '%{http_code}' -H 'Content-Type: application/json' \
     --data-binary "@$OUT/slow.json" "http://127.0.0.1:$PORT/v1/solve/batch" > "$OUT/slow-status" &
@@ -36,13 +37,19 @@ wait_queued() {
 }
 # SIGTERM once the batch is being solved.
 check "the batch is queued" wait_queued
-stop_daemon TERM
+kill -TERM "$DPID"
+sleep 0.2
+refused() { ! curl -s -o /dev/null --max-time 2 "http://127.0.0.1:$PORT/healthz"; }
+still_running() { kill -0 "$slow" 2> /dev/null; }
+if still_running; then
+    check "while it drains, new connections are refused" refused
+fi
+wait_daemon                                # (a second signal would cut it short)
 wait "$slow"
 check "a batch in flight at SIGTERM completes: 200" test "$(cat "$OUT/slow-status")" = 200
-check "... with all 6 results" jis "$OUT/slow-result.json" /results/5/status ok
+check "... with all 24 results" jis "$OUT/slow-result.json" /results/23/status ok
 check "gaussrxd then exits 0" test "$DSTATUS" = 0
 check "... having logged stopping and stopped" grep -q '"event":"stopped"' "$DLOG"
-refused() { ! curl -s -o /dev/null --max-time 2 "http://127.0.0.1:$PORT/healthz"; }
 check "... and no longer accepts" refused
 
 start_daemon stop-int || return 0
