@@ -11,6 +11,9 @@
 //
 //   simbody_peer FILE|-        exit 0: printed a solution, or {"status":"skipped"}
 //                              exit 2: unreadable or unsupported input
+//   simbody_peer --time K FILE|-
+//                              times K per-instant solves of the same model (for
+//                              make bench): one JSON line, see run_timing
 //
 // Model (physics.md §1-§3, §6):
 //   - Ground = carrier frame at this instant: the carrier is a Free mobilizer
@@ -43,11 +46,15 @@
 #include <Simbody.h>
 #include <jansson.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <time.h>
 #include <vector>
 
 using namespace SimTK;
@@ -341,10 +348,19 @@ struct Built {
     struct Rate { bool angular; Vec3 axis; };
     std::vector<std::vector<Rate>> rates;
     std::vector<std::string> mobilizer;  // which Simbody mobilizer, for the record
+    bool check_inertia = true;  // false: make unphysical inertias physical (timing only), see rigid
     Built() : matter(system), forces(system), discrete(forces, matter) {}
 };
 
-Body::Rigid rigid(const BodyIn& b) {
+bool physical_inertia(const BodyIn& b) { return Inertia::isValidInertiaMatrix(SymMat33(b.inertia)); }
+
+// Simbody (Debian's build, checks on) refuses an inertia whose principal
+// moments break the triangle inequality. With check = false (timing only) such
+// an inertia I is replaced by I + tr(I)·1, which satisfies it and every
+// product bound: the cost of a solve does not depend on the values.
+Body::Rigid rigid(const BodyIn& b, bool check = true) {
+    if (!check && !physical_inertia(b))
+        return Body::Rigid(MassProperties(b.mass, Vec3(0), Inertia(b.inertia + b.inertia.trace() * Mat33(1))));
     return Body::Rigid(MassProperties(b.mass, Vec3(0), Inertia(b.inertia)));
 }
 
@@ -358,7 +374,7 @@ void add_load(Built& m, const Request& r, size_t i, bool released) {
     if (released) {
         // A free body from Ground at the load's pose (physics.md §6: release
         // changes accelerations, not velocities).
-        MobilizedBody::Free mb(m.matter.Ground(), Transform(), rigid(l.body), Transform());
+        MobilizedBody::Free mb(m.matter.Ground(), Transform(), rigid(l.body, m.check_inertia), Transform());
         m.loads.push_back(mb);
         m.rates.push_back({});
         m.mobilizer.push_back("Free (released)");
@@ -382,7 +398,7 @@ void add_load(Built& m, const Request& r, size_t i, bool released) {
 
     const Transform X_PF(R_CF, j.pole_carrier);
     const Transform X_BM(Rotation(l.C * R_CF, true), j.pole_load);
-    const Body::Rigid body = rigid(l.body);
+    const Body::Rigid body = rigid(l.body, m.check_inertia);
     MobilizedBody& parent = m.carrier;
     if (kind == "Weld") {
         m.loads.push_back(MobilizedBody::Weld(parent, X_PF, body, X_BM));
@@ -484,9 +500,11 @@ struct Solution {
     std::vector<std::string> mobilizer;
 };
 
-Solution solve(const Request& r, const std::vector<bool>& released) {
-    Built m;
-    m.carrier = MobilizedBody::Free(m.matter.Ground(), Transform(), rigid(r.carrier), Transform());
+// The model of r at this instant (released loads as free bodies from Ground),
+// topology and model realized, q set (0 except the released loads), positions
+// realized.
+State build(Built& m, const Request& r, const std::vector<bool>& released) {
+    m.carrier = MobilizedBody::Free(m.matter.Ground(), Transform(), rigid(r.carrier, m.check_inertia), Transform());
     for (size_t i = 0; i < r.loads.size(); ++i) add_load(m, r, i, released[i]);
     State s = m.system.realizeTopology();
     m.system.realizeModel(s);
@@ -498,7 +516,11 @@ Solution solve(const Request& r, const std::vector<bool>& released) {
         m.loads[i].setQToFitTransform(s, Transform(Rotation(~l.C, true), com));
     }
     m.system.realize(s, Stage::Position);
-    // velocities
+    return s;
+}
+
+// The request's velocities as Simbody's u, then realizes velocities.
+void set_velocities(Built& m, State& s, const Request& r, const std::vector<bool>& released) {
     m.carrier.setUToFitAngularVelocity(s, r.carrier.omega);
     m.carrier.setUToFitLinearVelocity(s, Vec3(0));
     for (size_t i = 0; i < r.loads.size(); ++i) {
@@ -518,7 +540,13 @@ Solution solve(const Request& r, const std::vector<bool>& released) {
             m.loads[i].setOneU(s, int(k), dot(rates[k].axis, rates[k].angular ? wr : l.joint.v_rel));
     }
     m.system.realize(s, Stage::Velocity);
-    // check the velocities Simbody sees against the request's
+}
+
+// The loads whose relative velocity Simbody sees differs from the request's
+// (not in the joint's free directions), in order.
+std::vector<size_t> velocity_misfits(const Built& m, const State& s, const Request& r,
+                                     const std::vector<bool>& released) {
+    std::vector<size_t> out;
     for (size_t i = 0; i < r.loads.size(); ++i) {
         if (released[i]) continue;
         const LoadIn& l = r.loads[i];
@@ -527,13 +555,30 @@ Solution solve(const Request& r, const std::vector<bool>& released) {
         const Vec3 w = R_CF * V[0], v = R_CF * V[1];
         const Vec3 wr = omega_rel(r, l);
         const double scale = 1 + wr.norm() + l.joint.v_rel.norm();
-        if ((w - wr).norm() > 1e-9 * scale || (v - l.joint.v_rel).norm() > 1e-9 * scale)
-            throw Unsupported("loads[" + std::to_string(i) + "]: relative velocity not in the joint's free directions");
+        if ((w - wr).norm() > 1e-9 * scale || (v - l.joint.v_rel).norm() > 1e-9 * scale) out.push_back(i);
     }
-    // forces
-    m.discrete.setOneBodyForce(s, m.carrier, applied(r.carrier, Mat33(1), r.gravity));
+    return out;
+}
+
+// Every body's applied force in Ground, indexed by MobilizedBodyIndex (Ground 0).
+Vector_<SpatialVec> body_forces(const Built& m, const Request& r) {
+    Vector_<SpatialVec> F(m.matter.getNumBodies(), SpatialVec(Vec3(0), Vec3(0)));
+    F[m.carrier.getMobilizedBodyIndex()] = applied(r.carrier, Mat33(1), r.gravity);
     for (size_t i = 0; i < r.loads.size(); ++i)
-        m.discrete.setOneBodyForce(s, m.loads[i], applied(r.loads[i].body, ~r.loads[i].C, r.gravity));
+        F[m.loads[i].getMobilizedBodyIndex()] = applied(r.loads[i].body, ~r.loads[i].C, r.gravity);
+    return F;
+}
+
+Solution solve(const Request& r, const std::vector<bool>& released) {
+    Built m;
+    State s = build(m, r, released);
+    set_velocities(m, s, r, released);
+    // check the velocities Simbody sees against the request's
+    const std::vector<size_t> misfit = velocity_misfits(m, s, r, released);
+    if (!misfit.empty())
+        throw Unsupported("loads[" + std::to_string(misfit[0]) + "]: relative velocity not in the joint's free directions");
+    // forces
+    m.discrete.setAllBodyForces(s, body_forces(m, r));
     m.system.realize(s, Stage::Acceleration);
 
     Solution out;
@@ -702,27 +747,135 @@ int run(const json_t* doc) {
     return emit(out);
 }
 
+// ---- timing (--time K) ---------------------------------------------------------
+
+double thread_cpu_seconds() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// What a Simbody user pays per instant for this system, in seconds: the model
+// is built and its topology realized once; each repetition sets the state's
+// velocities (updU) and the applied forces (the DiscreteForces element), then
+// realize(Stage::Acceleration) and calcMobilizerReactionForces. q does not
+// change, so Position-stage results stay cached (positions = false); with
+// positions = true each repetition also sets q (updQ), which invalidates them.
+// K repetitions in min(11, K) batches, after one untimed batch; the medians
+// over batches of the wall-clock and of the thread's CPU seconds per
+// repetition. Every reaction is summed into checksum.
+struct Timing {
+    double wall = 0, cpu = 0;  // medians over batches, seconds per repetition
+    int batches = 0;
+    double checksum = 0;       // sum over the timed repetitions
+};
+
+Timing time_solves(Built& m, State& s, const Vector& q, const Vector& u, const Vector_<SpatialVec>& F,
+                   long K, bool positions) {
+    Vector_<SpatialVec> reac;
+    auto once = [&]() {
+        if (positions) s.updQ() = q;
+        s.updU() = u;
+        m.discrete.setAllBodyForces(s, F);
+        m.system.realize(s, Stage::Acceleration);
+        m.matter.calcMobilizerReactionForces(s, reac);
+        double c = 0;
+        for (int b = 0; b < reac.size(); ++b) c += reac[b][0].sum() + reac[b][1].sum();
+        return c;
+    };
+    Timing t;
+    t.batches = int(std::min<long>(11, K));
+    const long base = K / t.batches, extra = K % t.batches;
+    for (long k = 0; k < base; ++k) once();  // warm-up, not timed
+    std::vector<double> wall, cpu;
+    for (int b = 0; b < t.batches; ++b) {
+        const long n = base + (b < extra ? 1 : 0);
+        const double c0 = thread_cpu_seconds();
+        const auto t0 = std::chrono::steady_clock::now();
+        for (long k = 0; k < n; ++k) t.checksum += once();
+        const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
+        cpu.push_back((thread_cpu_seconds() - c0) / double(n));
+        wall.push_back(dt.count() / double(n));
+    }
+    t.wall = median(wall);
+    t.cpu = median(cpu);
+    return t;
+}
+
+void put_number(const char* key, double v, int digits = 6) {
+    if (std::isfinite(v)) std::printf(", \"%s\": %.*g", key, digits, v);
+    else std::printf(", \"%s\": null", key);
+}
+
+// --time K: one JSON line {"loads", "seconds_per_solve", "repetitions", ...}.
+// Friction is ignored (timed as the ideal joint) and so is options.release (the
+// attached system is timed). A load whose relative velocity is not in its
+// joint's free directions — the comparison skips such a case — is timed with
+// the u Simbody fits (its projection) and counted in "skipped". Inertias that
+// fail Simbody's physical check (triangle inequality of the moments, product
+// bounds) are replaced (see rigid) and counted in "unphysical_inertias".
+int run_timing(const json_t* doc, long K) {
+    const Request r = parse_request(doc);
+    const std::vector<bool> attached(r.loads.size(), false);
+    size_t unphysical = physical_inertia(r.carrier) ? 0 : 1;
+    for (const LoadIn& l : r.loads) unphysical += physical_inertia(l.body) ? 0 : 1;
+    Built m;
+    m.check_inertia = false;
+    State s = build(m, r, attached);
+    set_velocities(m, s, r, attached);
+    const size_t skipped_loads = velocity_misfits(m, s, r, attached).size();
+    const Vector q = s.getQ(), u = s.getU();
+    const Vector_<SpatialVec> F = body_forces(m, r);
+    const Timing t = time_solves(m, s, q, u, F, K, false);
+    const Timing tq = time_solves(m, s, q, u, F, K, true);
+    std::printf("{\"loads\": %zu", r.loads.size());
+    put_number("seconds_per_solve", t.wall);
+    std::printf(", \"repetitions\": %ld, \"batches\": %d, \"skipped\": %zu, \"unphysical_inertias\": %zu", K,
+                t.batches, skipped_loads, unphysical);
+    put_number("checksum", t.checksum / double(K), 17);
+    put_number("cpu_seconds_per_solve", t.cpu);
+    put_number("seconds_per_solve_with_positions", tq.wall);
+    put_number("cpu_seconds_per_solve_with_positions", tq.cpu);
+    std::printf(", \"mobilities\": %d, \"bodies\": %d}\n", s.getNU(), m.matter.getNumBodies());
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-    if (argc != 2) {
-        std::fprintf(stderr, "usage: %s FILE|-\n", argv[0]);
+    long K = 0;
+    if (argc == 4 && std::strcmp(argv[1], "--time") == 0) {
+        char* end = nullptr;
+        K = std::strtol(argv[2], &end, 10);
+        if (!*argv[2] || *end || K < 1) {
+            std::fprintf(stderr, "%s: --time K: K must be a positive integer\n", argv[0]);
+            return 2;
+        }
+    } else if (argc != 2) {
+        std::fprintf(stderr, "usage: %s FILE|-\n       %s --time K FILE|-\n", argv[0], argv[0]);
         return 2;
     }
+    const char* file = argv[argc - 1];
     json_error_t err;
-    json_t* doc = std::strcmp(argv[1], "-") == 0 ? json_loadf(stdin, JSON_REJECT_DUPLICATES, &err)
-                                                  : json_load_file(argv[1], JSON_REJECT_DUPLICATES, &err);
+    json_t* doc = std::strcmp(file, "-") == 0 ? json_loadf(stdin, JSON_REJECT_DUPLICATES, &err)
+                                              : json_load_file(file, JSON_REJECT_DUPLICATES, &err);
     if (!doc) {
-        std::fprintf(stderr, "%s:%d:%d: %s\n", argv[1], err.line, err.column, err.text);
+        std::fprintf(stderr, "%s:%d:%d: %s\n", file, err.line, err.column, err.text);
         return 2;
     }
     int rc;
     try {
-        rc = run(doc);
+        rc = K ? run_timing(doc, K) : run(doc);
     } catch (const Unsupported& e) {
         rc = skipped(e.what());
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "%s: %s\n", argv[1], e.what());
+        std::fprintf(stderr, "%s: %s\n", file, e.what());
         rc = 2;
     }
     json_decref(doc);
