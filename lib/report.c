@@ -58,22 +58,27 @@ static size_t solution_cap(const gx_solution *s) { return s->work_->cap; }
 static int solution_reserve(gx_solution *s, const struct gx_system *sys)
 {
     size_t n = sys->n;
-    int fresh = !s->joints || solution_cap(s) < n;
+    int fresh = !s->joints || !s->accelerations.loads || !s->delta_z_by_body || solution_cap(s) < n;
     if (gx_work_reserve(s->work_, sys)) return -1;
     if (fresh) {
         free_arrays(s);
+        n = solution_cap(s);
         s->joints = malloc(n * sizeof *s->joints);
         s->accelerations.loads = malloc(n * sizeof *s->accelerations.loads);
         s->delta_z_by_body = malloc((n + 1) * sizeof *s->delta_z_by_body);
         if (!s->joints || !s->accelerations.loads || !s->delta_z_by_body) return -1;
     }
-    /* the separation's arrays only for systems that release something */
-    if (sys->n_released && !s->separation.joints_after) {
+    /* the separation's arrays only for systems that release something, at the
+       capacity of the others (a fresh size frees them all) */
+    gx_separation *have = &s->separation;
+    if (sys->n_released && !(have->released && have->accelerations_after.loads && have->joints_after && have->relative)) {
         gx_separation *sp = &s->separation;
-        sp->released = malloc(n * sizeof *sp->released);
-        sp->accelerations_after.loads = malloc(n * sizeof *sp->accelerations_after.loads);
-        sp->joints_after = malloc(n * sizeof *sp->joints_after);
-        sp->relative = malloc(n * sizeof *sp->relative);
+        size_t cap = solution_cap(s);
+        free(sp->released); free(sp->accelerations_after.loads); free(sp->joints_after); free(sp->relative);
+        sp->released = malloc(cap * sizeof *sp->released);
+        sp->accelerations_after.loads = malloc(cap * sizeof *sp->accelerations_after.loads);
+        sp->joints_after = malloc(cap * sizeof *sp->joints_after);
+        sp->relative = malloc(cap * sizeof *sp->relative);
         if (!sp->released || !sp->accelerations_after.loads || !sp->joints_after || !sp->relative) return -1;
     }
     return 0;

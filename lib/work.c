@@ -39,7 +39,9 @@ int gx_work_reserve(struct gx_work *w, const struct gx_system *sys)
             GROW(L->ntr, n) || GROW(L->nro, n) || GROW(w->held, n) || GROW(w->q, q) || GROW(w->af, q) ||
             GROW(w->dq, q) || GROW(w->kind_v, n) || GROW(w->kind_w, n))
             return -1;
-        if (sys->n_released && GROW(w->q_before, q)) return -1;
+        /* sized by capacity when first needed (below): drop the old size */
+        free(w->q_before);
+        w->q_before = NULL;
         w->cap = n;
         w->cap_fric = 0;
         w->cap_iter = 0;   /* history is sized by loads too: it regrows on demand */
