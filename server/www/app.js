@@ -251,8 +251,10 @@
   }
 
   /* kind: idle | busy | ok | warn | error. parts: strings and nodes. */
+  let said = 0;
   function say(kind, ...parts) {
     messages.dataset.kind = kind;
+    messages.dataset.seq = String(++said);   /* a new verdict, for the browser test */
     messages.replaceChildren(...parts.flat().map((p) => typeof p === 'string' ? el('span', {class: 'msg', text: p}) : p));
   }
 
@@ -290,7 +292,7 @@
       const lc = lineCol(text, s.pos);
       setMark(lc.line);
       say('error',
-        el('span', {class: 'code', text: 'JSON'}),
+        el('span', {class: 'code', 'data-role': 'code', text: 'JSON'}),
         el('span', {class: 'msg', 'data-role': 'message', text: s.message}),
         el('a', {href: '#', class: 'where', 'data-role': 'location', 'data-line': lc.line, 'data-column': lc.column,
           text: 'line ' + lc.line + ', column ' + lc.column}));
@@ -668,7 +670,7 @@
     }
 
     /* the bodies' extent sets the arrows' length: the largest of a kind is
-       0.35 of it (forces and friction share one scale) */
+       0.3 of it (forces and friction share one scale) */
     const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
     for (const b of bodies) for (const c of b.corners) for (let k = 0; k < 3; k++) { lo[k] = Math.min(lo[k], c[k]); hi[k] = Math.max(hi[k], c[k]); }
     const span = Math.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) || 1;
@@ -677,19 +679,19 @@
     for (const a of arrows) {
       const m = a.kind === 'parting' ? amax : fmax;
       a.mag = norm(a.vec);
-      a.len = m > 0 ? scale(a.vec, 0.35 * span / m) : [0, 0, 0];
+      a.len = m > 0 ? scale(a.vec, 0.3 * span / m) : [0, 0, 0];
       a.to = add(a.from, a.len);
     }
 
     /* one metres-to-pixels scale for both views */
-    const W = 560, H = 360, PAD = 36;
+    const W = 720, H = 300, PADX = 66, PADY = 28;   /* room for the labels at the arrows' tips */
     const ext = VIEWS.map((vw) => {
       const us = [], vs = [];
       for (const b of bodies) for (const c of b.corners) { us.push(c[vw.u]); vs.push(c[vw.v]); }
       for (const a of arrows) { us.push(a.to[vw.u]); vs.push(a.to[vw.v]); }
       return {u0: Math.min(...us), u1: Math.max(...us), v0: Math.min(...vs), v1: Math.max(...vs)};
     });
-    const px = Math.min(...ext.map((e) => Math.min((W - 2 * PAD) / ((e.u1 - e.u0) || 1), (H - 2 * PAD) / ((e.v1 - e.v0) || 1))));
+    const px = Math.min(...ext.map((e) => Math.min((W - 2 * PADX) / ((e.u1 - e.u0) || 1), (H - 2 * PADY) / ((e.v1 - e.v0) || 1))));
 
     VIEWS.forEach((vw, n) => {
       const e = ext[n];
@@ -714,35 +716,81 @@
         g.push(sv('line', {class: 'arm', x1: c[0], y1: c[1], x2: p[0], y2: p[1]}));
       }
       for (const b of bodies) if (b.pole) { const p = P(b.pole); g.push(sv('circle', {class: 'pole', cx: p[0], cy: p[1], r: 3.5})); }
-      /* labels: the carrier's above its top edge, the loads' at their centres */
-      for (const b of order) {
-        const c = P(b.centre);
-        const t = b.name + (typeof b.mass === 'number' ? '  ' + fmtSI(b.mass * 1000, 'g').replace('Mg', 't').replace('Gg', 'kt') : '');
-        g.push(sv('text', {class: 'label ' + b.kind, x: c[0], y: c[1] - 6, 'text-anchor': 'middle'}, t));
-      }
+      /* labels, placed last so that none hides another: the magnitudes at
+         the arrows' tips, the carrier's name above it, the loads' at their
+         centres */
+      const labels = [];
       for (const a of arrows) {
+        if (a.mag === 0) continue;
         const p = P(a.from), q = P(a.to);
         const dl = Math.hypot(q[0] - p[0], q[1] - p[1]);
         const cls = 'arrow ' + a.kind;
-        if (a.mag === 0) continue;
         if (dl < 6) {
           /* along the line of sight: ⊙ towards the viewer, ⊗ away */
           const tw = vw.toward(a.vec) > 0;
           g.push(sv('g', {class: cls + ' sight'}, sv('circle', {cx: p[0], cy: p[1], r: 6}),
             tw ? sv('circle', {cx: p[0], cy: p[1], r: 1.6, class: 'dot'})
               : sv('path', {d: `M${p[0] - 4},${p[1] - 4}L${p[0] + 4},${p[1] + 4}M${p[0] - 4},${p[1] + 4}L${p[0] + 4},${p[1] - 4}`})));
-          g.push(sv('text', {class: 'mag ' + a.kind, x: p[0] + 9, y: p[1] + 12}, fmtSI(a.mag, a.unit)));
+          labels.push({x: p[0] + 9, y: p[1] + 14, anchor: 'start', cls: 'mag ' + a.kind, text: fmtSI(a.mag, a.unit)});
           continue;
         }
         g.push(sv('line', {class: cls, x1: p[0], y1: p[1], x2: q[0], y2: q[1], 'marker-end': 'url(#' + vw.id + '-head-' + a.kind + ')'}));
         const ux = (q[0] - p[0]) / dl, uy = (q[1] - p[1]) / dl;
-        const tx = q[0] + ux * 10, ty = q[1] + uy * 10 + 4;
-        g.push(sv('text', {class: 'mag ' + a.kind, x: tx, y: ty, 'text-anchor': ux > 0.3 ? 'start' : ux < -0.3 ? 'end' : 'middle'}, fmtSI(a.mag, a.unit)));
+        labels.push({x: q[0] + ux * 8, y: q[1] + uy * 10 + 4, anchor: ux > 0.3 ? 'start' : ux < -0.3 ? 'end' : 'middle',
+          cls: 'mag ' + a.kind, text: fmtSI(a.mag, a.unit)});
       }
+      for (const b of order) {
+        const t = b.name + (typeof b.mass === 'number' ? ' ' + fmtSI(b.mass * 1000, 'g').replace('Mg', 't').replace('Gg', 'kt') : '');
+        if (b.kind === 'carrier') {
+          const hull = b.corners.map(P);
+          const top = Math.min(...hull.map((q) => q[1]));
+          const c = P(b.centre);
+          labels.push({x: c[0], y: top - 5, anchor: 'middle', cls: 'label carrier', text: t, body: true});
+        } else {
+          const c = P(b.centre);
+          labels.push({x: c[0], y: c[1] - 5, anchor: 'middle', cls: 'label ' + b.kind, text: t, body: true});
+        }
+      }
+      g.push(...placeLabels(labels, W, H));
       if (rq.loads && rq.loads.length > DRAW_MAX)
         g.push(sv('text', {class: 'note', x: 8, y: H - 8}, 'first ' + DRAW_MAX + ' of ' + rq.loads.length + ' loads drawn'));
       svg.replaceChildren(...g);
     });
+  }
+
+  /* Text boxes are estimated (0.62 em a character, bold); each label takes
+     the nearest of a few places around its own that overlaps no label placed
+     before it (or overlaps least), inside the view. */
+  const SPOTS = (() => {
+    const a = [];
+    for (const dy of [0, -13, 13, -26, 26, -39, 39, -52, 52, -65, 65])
+      for (const dx of [0, 36, -36, 72, -72]) a.push([dx, dy]);
+    return a.sort((p, q) => (Math.abs(p[0]) / 2 + Math.abs(p[1])) - (Math.abs(q[0]) / 2 + Math.abs(q[1])));
+  })();
+
+  function placeLabels(labels, W, H) {
+    const placed = [], out = [];
+    const HGT = 13, CH = 6.6;
+    const box = (l, dx, dy) => {
+      const w = l.text.length * CH;
+      let x0 = (l.anchor === 'start' ? l.x : l.anchor === 'end' ? l.x - w : l.x - w / 2) + dx;
+      x0 = Math.min(Math.max(x0, 2), W - 2 - w);
+      const y = Math.min(Math.max(l.y + dy, HGT + 1), H - 3);
+      return {x0, x1: x0 + w, y0: y - HGT + 2, y1: y + 3, y};
+    };
+    const overlap = (a) => placed.reduce((sum, b) =>
+      sum + Math.max(0, Math.min(a.x1, b.x1) - Math.max(a.x0, b.x0)) * Math.max(0, Math.min(a.y1, b.y1) - Math.max(a.y0, b.y0)), 0);
+    for (const l of labels) {
+      let best = null, least = Infinity;
+      for (const [dx, dy] of SPOTS) {
+        const b = box(l, dx, dy), o = overlap(b);
+        if (o < least) { best = b; least = o; }
+        if (o === 0) break;
+      }
+      placed.push(best);
+      out.push(sv('text', {class: l.cls, x: best.x0.toFixed(1), y: best.y.toFixed(1), 'text-anchor': 'start'}, l.text));
+    }
+    return out;
   }
 
   /* A light metre grid with a scale bar and the view's axes. */
@@ -806,7 +854,7 @@
     g.push(sv('text', {class: 'axis-label', x: (L + W - R) / 2, y: H - 6, 'text-anchor': 'middle'}, 'iteration'));
     g.push(sv('text', {class: 'axis-label', x: 14, y: (T + H - B) / 2, transform: `rotate(-90 14 ${(T + H - B) / 2})`, 'text-anchor': 'middle'}, 'relative change'));
     g.push(sv('line', {class: 'tolerance', x1: L, y1: Y(tol), x2: W - R, y2: Y(tol)}));
-    g.push(sv('text', {class: 'tick tol', x: W - R - 4, y: Y(tol) - 4, 'text-anchor': 'end'}, 'tolerance ' + tol));
+    g.push(sv('text', {class: 'tick tol', x: L + 6, y: Y(tol) - 4, 'text-anchor': 'start'}, 'tolerance ' + tol));
     series.forEach((s, n) => {
       const cls = 'series ' + s.method;
       const pts = s.pts.map((p) => X(p.it).toFixed(1) + ',' + Y(p.rc).toFixed(1)).join(' ');
