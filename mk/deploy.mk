@@ -23,3 +23,10 @@ deploy-test:
 	@$(MAKE) --no-print-directory deps DEB_PACKAGES="$(DEPLOY_DEB_PACKAGES)" EXTRA_DEB_PACKAGES=
 	@$(MAKE) --no-print-directory $(BUILD)/gaussrxd
 	BUILD=$(BUILD) DEPLOY_BENCH_SECONDS=$(DEPLOY_BENCH_SECONDS) bash tests/deploy/run.sh
+
+# Not in CI (minutes: debootstrap and the build packages' download): the
+# Dockerfile's build and runtime stages, each in a fresh bookworm root.
+# DEPLOY_CHROOT_BASE=DIR keeps the debootstrapped root for the next run.
+.PHONY: deploy-chroot-test
+deploy-chroot-test:
+	bash tests/deploy/chroot.sh

@@ -4,14 +4,16 @@
   dockerignore ROOT IGNOREFILE   delete from ROOT (a fresh clone) what the
                                  patterns exclude from the build context; fail
                                  unless build outputs are among them
-  replay DOCKERFILE SRC PREFIX   run the build stage's RUN lines in SRC with
-                                 ARG PREFIX=PREFIX (apt-get lines skipped
-                                 unless --apt)
+  replay DOCKERFILE SRC          run the build stage's RUN lines in SRC with
+                                 ARG PREFIX=--prefix (apt-get lines skipped
+                                 unless --apt); --chroot ROOT: a stage as
+                                 docker build would, inside ROOT
   copies DOCKERFILE PREFIX       every `COPY --from=build` source of the
                                  runtime stage exists under the replayed PREFIX
   libs DOCKERFILE BINARY         the runtime stage's apt-get install line names
                                  the package of every library BINARY links
   stage-env DOCKERFILE STAGE     the stage's ENV, one NAME=VALUE a line
+  stage-get DOCKERFILE STAGE INS the stage's last INS (USER, ENTRYPOINT, ...)
   healthcheck DOCKERFILE         the runtime stage's HEALTHCHECK command (shell)
   render-nginx CONF OUT ...      the shipped nginx.conf with its "deploy-test:"
                                  lines rewritten for loopback
@@ -232,37 +234,93 @@ def cmd_dockerignore(a):
 # ---------------------------------------------------------------- replay
 
 
+DOCKER_PATH = "/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin"
+
+
+def copy_into(src, dest):
+    """COPY's rule: a directory's contents go into dest; a file becomes dest
+    (or goes into it when dest ends with /)."""
+    if os.path.isdir(src):
+        os.makedirs(dest, exist_ok=True)
+        subprocess.run(["cp", "-a", os.path.join(src, "."), dest], check=True)
+    else:
+        if dest.endswith("/"):
+            dest = os.path.join(dest, os.path.basename(src))
+        os.makedirs(os.path.dirname(dest), exist_ok=True)
+        subprocess.run(["cp", "-a", src, dest], check=True)
+
+
 def cmd_replay(a):
+    """Run a stage's instructions. On the host (default): RUN lines in SRC,
+    the build context, with ARG PREFIX=--prefix; WORKDIR and COPY . . are the
+    clone itself; apt-get lines are skipped unless --apt. With --chroot ROOT
+    (a debootstrapped bookworm): everything as docker build would, inside
+    ROOT: WORKDIR, COPY from SRC, COPY --from=STAGE from --from-root, and
+    every RUN line, apt-get included."""
     global_args, ins = stage(a.dockerfile, a.stage)
-    args = stage_args(global_args, ins, {"PREFIX": a.prefix})
-    if "PREFIX" not in args:
+    args = stage_args(global_args, ins, {"PREFIX": a.prefix} if a.prefix else {})
+    if a.stage == "build" and "PREFIX" not in args:
         print(f"       the {a.stage} stage declares no ARG PREFIX")
         return 1
     # A build starts from a clean environment: none of the calling make's
     # flags or variables (MAKEFLAGS would carry `make deploy-test X=Y` on).
-    env = {"PATH": os.environ.get("PATH", "/usr/sbin:/usr/bin:/sbin:/bin"),
-           "HOME": os.environ.get("HOME", "/root"), "LANG": "C.UTF-8"}
+    if a.chroot:
+        env = {"PATH": DOCKER_PATH, "HOME": "/root", "LANG": "C.UTF-8"}
+    else:
+        env = {"PATH": os.environ.get("PATH", DOCKER_PATH),
+               "HOME": os.environ.get("HOME", "/root"), "LANG": "C.UTF-8"}
     env.update(args)
-    log = open(a.log, "w", encoding="utf-8")
-    ran = 0
+    log = open(a.log, "a", encoding="utf-8")
+    ran, workdir = 0, "/"
     for kind, rest, n in ins:
         if kind == "ENV":
             env.update({k: expand(v, env) for k, v in parse_env(rest).items()})
         elif kind == "WORKDIR":
-            print(f"       line {n}: WORKDIR {rest} -> the clone")
-        elif kind == "COPY" and not rest.startswith("--from"):
-            print(f"       line {n}: COPY {rest} -> the clone, .dockerignore applied")
+            if a.chroot:
+                workdir = os.path.join(workdir, expand(rest, env))
+                os.makedirs(a.chroot + workdir, exist_ok=True)
+                print(f"       line {n}: WORKDIR {workdir}")
+            else:
+                print(f"       line {n}: WORKDIR {rest} -> the clone")
+        elif kind == "COPY":
+            words = [expand(w, env) for w in shlex.split(rest)]
+            opts = [w for w in words if w.startswith("--")]
+            paths = [w for w in words if not w.startswith("--")]
+            from_stage = next((o.split("=", 1)[1] for o in opts if o.startswith("--from=")), None)
+            if not a.chroot:
+                if not from_stage:
+                    print(f"       line {n}: COPY {rest} -> the clone, .dockerignore applied")
+                continue
+            if from_stage and not a.from_root:
+                print(f"       line {n}: COPY --from={from_stage} needs --from-root")
+                return 1
+            dest = paths[-1] if os.path.isabs(paths[-1]) else os.path.join(workdir, paths[-1])
+            if paths[-1].endswith("/") and not dest.endswith("/"):
+                dest += "/"
+            for src in paths[:-1]:
+                where = a.from_root + src if from_stage else os.path.join(a.src, src)
+                copy_into(where, a.chroot + dest)
+            print(f"       line {n}: COPY {rest}")
+        elif kind == "USER":
+            print(f"       line {n}: USER {rest} (for what runs after the build)")
         elif kind == "RUN":
             argv = run_command(rest)
             text = argv[-1] if argv[:2] == ["/bin/sh", "-c"] else " ".join(argv)
-            if re.match(r"\s*apt-get\b", text) and not a.apt:
+            if re.match(r"\s*apt-get\b", text) and not (a.apt or a.chroot):
                 print(f"       line {n}: skipped (apt-get; --apt runs it): {text[:70]}")
                 continue
             print(f"       line {n}: RUN {text}")
             log.write(f"\n### line {n}: {text}\n")
             log.flush()
+            if a.chroot:
+                argv = ["chroot", a.chroot, "/usr/bin/env", "-i"] + \
+                    [f"{k}={v}" for k, v in env.items()] + \
+                    ["/bin/sh", "-c", f"cd {shlex.quote(workdir)} && exec \"$@\"", "sh"] + argv
+                run_env, cwd = {"PATH": DOCKER_PATH}, "/"
+            else:
+                run_env, cwd = env, a.src
             t0 = time.monotonic()
-            rc = subprocess.call(argv, cwd=a.src, env=env, stdout=log, stderr=subprocess.STDOUT,
+            rc = subprocess.call(argv, cwd=cwd, env=run_env, stdout=log, stderr=subprocess.STDOUT,
                                  stdin=subprocess.DEVNULL)
             print(f"         exit {rc} in {time.monotonic() - t0:.1f} s")
             if rc:
@@ -357,6 +415,18 @@ def cmd_stage_env(a):
             for k, v in parse_env(rest).items():
                 env[k] = expand(v, env)
                 print(f"{k}={env[k]}")
+    return 0
+
+
+def cmd_stage_get(a):
+    """The last INSTRUCTION of a stage (USER, ENTRYPOINT, ...); exec form as
+    shell words."""
+    _, ins = stage(a.dockerfile, a.stage)
+    vals = [rest for kind, rest, _ in ins if kind == a.instruction.upper()]
+    if not vals:
+        raise SystemExit(f"{a.dockerfile}: the {a.stage} stage has no {a.instruction}")
+    v = vals[-1]
+    print(" ".join(shlex.quote(w) for w in json.loads(v)) if v.startswith("[") else v)
     return 0
 
 
@@ -632,7 +702,7 @@ def cmd_load(a):
                 records.append((i, t0, t1, ok, why))
                 state["done"] += 1
                 if a.kill_pid and state["kill_t"] is None and state["done"] >= a.kill_after:
-                    os.kill(a.kill_pid, signal.SIGKILL)
+                    os.kill(a.kill_pid, getattr(signal, "SIG" + a.kill_signal))
                     state["kill_t"] = time.time()
         c.close()
 
@@ -724,11 +794,13 @@ def main():
 
     s = sub.add_parser("replay")
     s.add_argument("dockerfile")
-    s.add_argument("src")
-    s.add_argument("prefix")
+    s.add_argument("src", help="the build context")
+    s.add_argument("--prefix", default="", help="ARG PREFIX (default: the Dockerfile's)")
     s.add_argument("--stage", default="build")
     s.add_argument("--log", required=True)
     s.add_argument("--apt", action="store_true", help="run the apt-get lines too")
+    s.add_argument("--chroot", default="", help="run the stage inside this root")
+    s.add_argument("--from-root", default="", help="the root of the stage COPY --from reads")
     s.set_defaults(fn=cmd_replay)
 
     s = sub.add_parser("copies")
@@ -747,6 +819,12 @@ def main():
     s.add_argument("dockerfile")
     s.add_argument("stage")
     s.set_defaults(fn=cmd_stage_env)
+
+    s = sub.add_parser("stage-get")
+    s.add_argument("dockerfile")
+    s.add_argument("stage")
+    s.add_argument("instruction")
+    s.set_defaults(fn=cmd_stage_get)
 
     s = sub.add_parser("healthcheck")
     s.add_argument("dockerfile")
@@ -799,6 +877,7 @@ def main():
     s.add_argument("--max-seconds", type=float, default=60)
     s.add_argument("--kill-pid", type=int, default=0)
     s.add_argument("--kill-after", type=int, default=0)
+    s.add_argument("--kill-signal", default="KILL", help="KILL, TERM, ...")
     s.add_argument("--until-metric", default="", help="stop once this /metrics shows a solve")
     s.add_argument("--since", type=float, default=0, help="epoch seconds, for rejoin_s")
     s.add_argument("--report", default="")

@@ -9,7 +9,8 @@
 #  2. Three gaussrxd on loopback behind nginx running docker/nginx.conf (only
 #     its "deploy-test:" lines rewritten): solves through nginx must equal
 #     direct answers; one replica is SIGKILLed in the middle of a run and no
-#     request may fail; restarted, it must get traffic again.
+#     request may fail; restarted, it must get traffic again. Another gets
+#     SIGTERM mid-run (docker stop): no request may fail, and it must stop.
 #  3. Throughput with wrk: one daemon direct, then three behind nginx.
 #
 # Environment: BUILD (default build), DEPLOY_REQUESTS (300),
@@ -194,7 +195,7 @@ check ".dockerignore keeps build outputs (and .git) out of the build context" \
 APT=()
 [ "${DEPLOY_APT:-0}" = 1 ] && APT=(--apt)
 check "the build stage's RUN lines succeed in the clone" \
-    "${TOOL[@]}" replay "$DOCKERFILE" "$T/src" "$T/prefix" --log "$T/replay.log" "${APT[@]}"
+    "${TOOL[@]}" replay "$DOCKERFILE" "$T/src" --prefix "$T/prefix" --log "$T/replay.log" "${APT[@]}"
 check "every COPY --from=build of the runtime stage finds its source in PREFIX" \
     "${TOOL[@]}" copies "$DOCKERFILE" "$T/prefix"
 if [ -x "$T/prefix/bin/gaussrxd" ]; then
@@ -329,9 +330,29 @@ if [ -n "$SEEN_T" ] && [ -n "${READY_T:-}" ]; then
 fi
 echo "       replica 2 served its first solve through nginx ${REJOIN_S:-?}s after it was listening" \
      "(nginx's fail_timeout: $(sed -n 's/.*fail_timeout=\([0-9a-z]*\).*/\1/p' "$NGINX_CONF" | head -n 1))"
+# ---------------------------------------------------------------- 4. SIGTERM
+section "SIGTERM replica 3 in the middle of a run (docker stop, a rolling update)"
+check "$KILL_REQUESTS solves, replica 3 sent SIGTERM after $KILL_AFTER: none failed, all equal to the direct answers" \
+    "${TOOL[@]}" load --url "$LB" --direct "$DIRECT" --requests "$KILL_REQUESTS" \
+    --concurrency "$CONCURRENCY" --kill-pid "${R_PID[3]}" --kill-signal TERM --kill-after "$KILL_AFTER" \
+    --report "$T/term.json" "${EXAMPLES[@]}"
+TERM_SENT=$(json_field "$T/term.json" sent)
+TERM_FAILED=$(json_field "$T/term.json" failed)
+stopped_in_time() {   # within the daemon's --shutdown-timeout (30 s) and a margin
+    local i
+    for i in $(seq 1 350); do
+        kill -0 "${R_PID[3]}" 2> /dev/null || break
+        sleep 0.1
+    done
+    grep -q '"event":"stopped"' "$T/replica3.log" || { grep -v '"method"' "$T/replica3.log" | tail -n 3 | sed 's/^/       /'; return 1; }
+    echo "       $(grep -o '"event":"stopping"[^}]*' "$T/replica3.log"); gone $((i / 10)).$((i % 10)) s after the run"
+}
+check "replica 3 finished its in-flight requests and stopped (\"stopped\" logged)" stopped_in_time
+forget "${R_PID[3]}"
+if launch replica3b "$GAUSSRXD" --port "${R_PORT[3]}"; then R_PID[3]=$LPID; else fail "replica 3 restarted"; fi
 stop_nginx
 
-# ---------------------------------------------------------------- 4. wrk
+# ---------------------------------------------------------------- 5. wrk
 if [ "$BENCH_SECONDS" != 0 ]; then
     section "throughput: wrk -t2 -c$BENCH_CONNECTIONS -d${BENCH_SECONDS}s, POST /v1/solve $BENCH_BODY, $(nproc) cores"
     echo "       load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
@@ -358,7 +379,8 @@ if [ "$BENCH_SECONDS" != 0 ]; then
     fi
 fi
 
-echo "figures: $REQUESTS + ${KILL_SENT:-?} requests through nginx, ${KILL_FAILED:-?} failed in the kill run;" \
+echo "figures: $REQUESTS + ${KILL_SENT:-?} + ${TERM_SENT:-?} requests through nginx;" \
+     "${KILL_FAILED:-?} failed in the SIGKILL run, ${TERM_FAILED:-?} in the SIGTERM run;" \
      "recovered ${RECOVER_S:-?}s after the kill (${RETRIED:-?} retried);" \
      "replica back in rotation ${REJOIN_S:-?}s after it listened again" \
      "${RPS_DIRECT:+; 1 direct ${RPS_DIRECT} req/s, 3 behind nginx ${RPS_NGINX3:-?} req/s}"
