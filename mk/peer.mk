@@ -4,6 +4,11 @@
 #                             fixtures and $(PEER_CASES) generated systems
 #   make test-peer-self       the peer itself vs the fixture answers and vs the
 #                             plain-Python KKT route (no gaussrx needed)
+#   make time-peer            Simbody's time per solve (simbody_peer --time K) on
+#                             the Soyuz-like example and on bench's generated
+#                             $(PEER_TIME_LOADS)-load systems (bench --emit), K as
+#                             make bench uses it; make bench itself calls
+#                             --time whenever $(PEER_BIN) exists
 #
 # Debian's Simbody crashes in realizeTopology when the program is built with
 # -DNDEBUG: the peer is built without it, whatever CFLAGS say.
@@ -26,7 +31,9 @@ PEER_EXAMPLES  = $(wildcard examples/*.json)
 PEER_CASE_DIR := $(PEER_DIR)/cases
 PEER_CASE_STAMP := $(PEER_CASE_DIR)/index.json
 
-.PHONY: test-peer test-peer-self peer
+PEER_TIME_LOADS ?= 1 4 16 64 256 1024 4096
+PEER_TIME_SOYUZ ?= examples/soyuz.json
+.PHONY: test-peer test-peer-self time-peer peer
 
 peer: $(PEER_BIN)
 
@@ -47,3 +54,12 @@ test-peer: $(BUILD)/gaussrx $(PEER_BIN) $(PEER_CASE_STAMP)
 test-peer-self: $(PEER_BIN) $(PEER_CASE_STAMP)
 	$(if $(PEER_FIXTURES),python3 tests/peer/compare.py --peer $(PEER_BIN) --reference expected --tol 1e-12 $(PEER_FIXTURES))
 	python3 tests/peer/compare.py --peer $(PEER_BIN) --reference kkt --tol 1e-11 $(PEER_CASE_DIR)
+
+# One JSON line per system; K as bench/bench.c's time_simbody chooses it.
+time-peer: $(PEER_BIN) $(BUILD)/bench
+	$(PEER_BIN) --time 22000 $(PEER_TIME_SOYUZ)
+	@set -e; for L in $(PEER_TIME_LOADS); do \
+	  f=$(PEER_DIR)/time-$$L.json; $(BUILD)/bench --emit $$L $$f; \
+	  if [ $$L -ge 1024 ]; then k=22; elif [ $$L -ge 64 ]; then k=220; else k=22000; fi; \
+	  echo "$(PEER_BIN) --time $$k $$f"; $(PEER_BIN) --time $$k $$f; rm -f $$f; \
+	done
