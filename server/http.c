@@ -438,6 +438,9 @@ gxd_http *gxd_http_start(const gxd_config *cfg, unsigned long fd_limit, char *er
     }
     unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL | MHD_ALLOW_SUSPEND_RESUME |
                      MHD_USE_ERROR_LOG | (ss.ss_family == AF_INET6 ? MHD_USE_IPv6 : 0);
+    /* No MHD_OPTION_LISTENING_ADDRESS_REUSE: left out, MHD sets SO_REUSEADDR
+       (a restart binds at once despite TIME_WAIT); given as 1 it would add
+       SO_REUSEPORT, and a second daemon on the port would silently share it. */
     h->daemon = MHD_start_daemon(
         flags, (uint16_t)cfg->port, NULL, NULL, on_access, h,
         MHD_OPTION_EXTERNAL_LOGGER, on_mhd_log, (void *)NULL,

@@ -53,3 +53,16 @@ http GET /healthz
 check "... and it serves" status_is 200
 stop_daemon
 check "SIGTERM: gaussrxd exits 0" test "$DSTATUS" = 0
+
+start_daemon port-owner || return 0
+owner=$DPID; owner_port=$PORT
+"$GAUSSRXD" --port "$owner_port" 2> "$OUT/second.log"
+second=$?
+check "a second daemon on a port in use exits 1" test "$second" = 1
+check "... saying it cannot listen" grep -q '"event":"start".*cannot listen' "$OUT/second.log"
+PORT=$owner_port
+http GET /healthz
+check "... and the first one keeps it" status_is 200
+DPID=$owner
+stop_daemon
+check "SIGTERM: gaussrxd exits 0" test "$DSTATUS" = 0
