@@ -196,7 +196,8 @@ static gxd_step batch(const gxd_request *rq, gxd_reply *rp)
     }
     if (gx_batch_count(b) == 0) {
         gx_batch_free(b);
-        return dynamic(rp, gx_buf_append(rp->out, empty, sizeof empty - 1) == 0 ? 200 : 500, before);
+        (void)gx_buf_append(rp->out, empty, sizeof empty - 1);   /* failed: dynamic() says 500 */
+        return dynamic(rp, 200, before);
     }
     gx_limits lim = {.max_loads = g_cfg.max_loads};
     int overloaded;
