@@ -51,15 +51,17 @@ RUN apt-get update \
 COPY --from=build ${PREFIX}/bin/gaussrxd /usr/local/bin/gaussrxd
 COPY --from=build ${PREFIX}/share/gaussrx/schemas /usr/local/share/gaussrx/schemas
 # Configuration is the environment: every flag has a GAUSSRX_* variable
-# (gaussrxd --help). Inside the container it listens on all addresses.
+# (gaussrxd --help). Inside the container it listens on all addresses, and
+# a stop finishes within docker stop's default 10 s grace period.
 ENV GAUSSRX_LISTEN=0.0.0.0 \
     GAUSSRX_PORT=8080 \
-    GAUSSRX_LOG_FORMAT=json
+    GAUSSRX_LOG_FORMAT=json \
+    GAUSSRX_SHUTDOWN_TIMEOUT=8
 # Numeric, so that an orchestrator can tell it is not root (runAsNonRoot).
 USER 10001:10001
 EXPOSE 8080
 HEALTHCHECK --interval=10s --timeout=3s --start-period=5s --retries=3 \
   CMD gaussrxd --health-check "http://127.0.0.1:${GAUSSRX_PORT:-8080}/healthz"
 # SIGTERM (docker stop): stop accepting, finish in-flight requests
-# (GAUSSRX_SHUTDOWN_TIMEOUT, keep it below the stop grace period), exit 0.
+# (GAUSSRX_SHUTDOWN_TIMEOUT, below the stop grace period), exit 0.
 ENTRYPOINT ["gaussrxd"]

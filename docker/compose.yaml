@@ -18,7 +18,8 @@ services:
     image: gaussrxd:0.1.0
     environment:
       # The image's defaults are GAUSSRX_LISTEN=0.0.0.0, GAUSSRX_PORT=8080
-      # (nginx.conf and the HEALTHCHECK use it), GAUSSRX_LOG_FORMAT=json.
+      # (nginx.conf and the HEALTHCHECK use it), GAUSSRX_LOG_FORMAT=json,
+      # GAUSSRX_SHUTDOWN_TIMEOUT=8.
       # gaussrxd counts the host's online CPUs, not a container CPU limit:
       # set the threads to the CPUs each replica may use.
       GAUSSRX_THREADS: ${GAUSSRX_THREADS:-2}

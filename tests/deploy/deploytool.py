@@ -560,6 +560,13 @@ def cmd_consistency(a):
     daemon_idle = int(env.get("GAUSSRX_TIMEOUT") or (tm.group(1) if tm else 0))
     need(bool(km) and (daemon_idle == 0 or int(km.group(1)) < daemon_idle),
          f"nginx closes idle upstream connections ({km.group(1) if km else '?'} s) before gaussrxd does ({daemon_idle} s)")
+    grace = str(rep.get("stop_grace_period", "10s"))
+    gm = re.fullmatch(r"(\d+)s?", grace)
+    shutdown = int(env.get("GAUSSRX_SHUTDOWN_TIMEOUT") or 30)
+    need(bool(gm) and shutdown < int(gm.group(1)),
+         f"GAUSSRX_SHUTDOWN_TIMEOUT {shutdown} s < the replicas' stop_grace_period {grace}")
+    image_shutdown = int(runtime_env.get("GAUSSRX_SHUTDOWN_TIMEOUT") or 30)
+    need(image_shutdown < 10, f"the image's GAUSSRX_SHUTDOWN_TIMEOUT {image_shutdown} s < docker stop's default 10 s")
     for d in ("proxy_http_version 1.1;", 'proxy_set_header Connection "";', "non_idempotent"):
         need(d in conf, f"nginx.conf has {d}")
     return 1 if bad else 0
