@@ -15,8 +15,9 @@
 #   make hostile       tests/hostile/: hostile input, slow clients, 2,000 idle
 #                      connections, concurrency, SIGTERM/SIGKILL; then fuzz-replay
 #   make leak-check    the integration suite and the hostile-input suite with
-#                      gaussrxd under valgrind memcheck (no leak, no error), and
-#                      fuzz-replay-san (LeakSanitizer)
+#                      gaussrxd under valgrind memcheck (no leak, no error), then
+#                      fuzz-replay-san and hostile-san (ASan + LeakSanitizer)
+#   make hostile-san   t_input and t_concurrency against build-san/gaussrxd
 #   make soak          wrk on loopback, SOAK_SECONDS (60) at SOAK_CONNECTIONS (256),
 #                      valid and invalid requests mixed; no failed valid request,
 #                      no 5xx, VmRSS at the end within 10 % of that at 10 s
@@ -43,7 +44,7 @@ FUZZ_HDRS    := $(wildcard include/*.h lib/*.h server/*.h) tests/fuzz/check.h
 # The shared fixtures: ../shared beside the repository (as CI lays it out).
 FUZZ_SHARED  ?= $(firstword $(GAUSSRX_SHARED) $(wildcard ../shared))
 
-.PHONY: fuzz fuzz-build fuzz-replay fuzz-replay-san fuzz-seeds hostile leak-check soak
+.PHONY: fuzz fuzz-build fuzz-replay fuzz-replay-san fuzz-seeds hostile hostile-san leak-check soak
 
 $(FUZZ_DIR)/obj/%.o: %.c $(FUZZ_HDRS)
 	@mkdir -p $(dir $@)
@@ -81,10 +82,18 @@ fuzz-replay: $(FUZZ_HARNESSES:%=$(FUZZ_REPLAY_DIR)/fuzz_%)
 	done; exit $$rc
 
 # As `make sanitize` builds: ASan (LeakSanitizer included) and UBSan, build-san/.
+SAN_MAKE = $(MAKE) --no-print-directory BUILD=build-san OPT="-O1 -g -fno-omit-frame-pointer" \
+  EXTRA_CFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined" \
+  LDFLAGS="-fsanitize=address,undefined"
+
 fuzz-replay-san:
-	$(MAKE) BUILD=build-san OPT="-O1 -g -fno-omit-frame-pointer" \
-	  EXTRA_CFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined" \
-	  LDFLAGS="-fsanitize=address,undefined" fuzz-replay
+	$(SAN_MAKE) fuzz-replay
+
+# The hostile-input and concurrency tests against the ASan+UBSan daemon: a
+# memory error aborts it, a leak makes its exit status non-zero at SIGTERM.
+hostile-san:
+	$(SAN_MAKE) build-san/gaussrxd
+	BUILD=build-san python3 tests/hostile/run.py t_input t_concurrency
 
 fuzz-seeds:
 	python3 tests/fuzz/seeds.py --out tests/fuzz/corpus --examples examples \
@@ -93,9 +102,10 @@ fuzz-seeds:
 # --- integration tests of hostile input, load and faults (tests/hostile/)
 HOSTILE_TESTS ?= t_input t_slow t_concurrency t_signals
 
+# Each part runs whatever the one before said; the status is their worst.
 hostile: $(BUILD)/gaussrxd
-	BUILD=$(BUILD) python3 tests/hostile/run.py $(HOSTILE_TESTS)
-	$(MAKE) --no-print-directory fuzz-replay
+	@rc=0; BUILD=$(BUILD) python3 tests/hostile/run.py $(HOSTILE_TESTS) || rc=1; \
+	$(MAKE) --no-print-directory fuzz-replay || rc=1; exit $$rc
 
 # valgrind memcheck on the daemon of every integration test: any leak (definite,
 # indirect or possible) or error is exit status 99, which the tests' "exits 0"
@@ -106,9 +116,12 @@ LEAK_VALGRIND ?= valgrind -q --leak-check=full --show-leak-kinds=definite,indire
   --suppressions=tests/hostile/valgrind.supp
 
 leak-check: $(BUILD)/gaussrxd $(BUILD)/gaussrx
-	BUILD=$(BUILD) GAUSSRXD_WRAP="$(LEAK_VALGRIND)" bash tests/integration/run.sh
-	BUILD=$(BUILD) GAUSSRXD_WRAP="$(LEAK_VALGRIND)" HOSTILE_QUICK=1 python3 tests/hostile/run.py t_input
-	$(MAKE) --no-print-directory fuzz-replay-san
+	@rc=0; echo "== integration suite, gaussrxd under valgrind"; \
+	BUILD=$(BUILD) GAUSSRXD_WRAP="$(LEAK_VALGRIND)" bash tests/integration/run.sh || rc=1; \
+	echo "== t_input, gaussrxd under valgrind"; \
+	BUILD=$(BUILD) GAUSSRXD_WRAP="$(LEAK_VALGRIND)" HOSTILE_QUICK=1 python3 tests/hostile/run.py t_input || rc=1; \
+	$(MAKE) --no-print-directory fuzz-replay-san || rc=1; \
+	$(MAKE) --no-print-directory hostile-san || rc=1; exit $$rc
 
 SOAK_SECONDS     ?= 60
 SOAK_CONNECTIONS ?= 256

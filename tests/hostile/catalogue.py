@@ -124,8 +124,9 @@ def cases():
         add(Case("number/" + name, good.replace('"mass":1000.0', '"mass":' + text), 400, "malformed_json"))
     add(Case("number/in-gravity-1e400", good.replace('"gravity":[0,0,-9.81]', '"gravity":[0,0,1e400]'),
              400, "malformed_json"))
+    # A long integer is a finite number like any other (read as a double).
     add(Case("number/huge-integer", good.replace('"mass":1000.0', '"mass":123456789012345678901234567890'),
-             400, "malformed_json"))
+             200, None))
 
     # --- wrong types everywhere (422 invalid_request at the field)
     for path in TYPED_FIELDS:

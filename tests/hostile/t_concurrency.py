@@ -69,7 +69,10 @@ def main():
         s = hlib.connect(d.port)
         ref.append(send(s, d.port, req))
         s.close()
-    r.check("every request answered one at a time", all(x is not None for x in ref))
+    if not r.check("every request answered one at a time", all(x is not None for x in ref),
+                   d.log_text()[-1500:]):
+        d.stop()
+        return r.finish()
     r.note("reference: %d requests, statuses %s" % (
         len(ref), sorted({x[0] for x in ref if x})))
     again = []
@@ -93,14 +96,20 @@ def main():
         s = None
         start.wait()
         for i in order:
-            if s is None:
-                s = hlib.connect(d.port)
-            got = send(s, d.port, reqs[i])
+            try:
+                if s is None:
+                    s = hlib.connect(d.port)
+                got = send(s, d.port, reqs[i])
+            except OSError:
+                got = None
             if got is None:
                 with lock:
                     lost.append(reqs[i][4])
-                s.close()
+                if s is not None:
+                    s.close()
                 s = None
+                if not d.alive():
+                    break
                 continue
             with lock:
                 counts[0] += 1
@@ -125,7 +134,7 @@ def main():
     r.check("every concurrent response byte-identical to its reference (%d differ)" % len(mismatches),
             not mismatches, mismatches[:5])
     rc = d.stop()
-    r.check("SIGTERM: exit status %s" % rc, rc == 0)
+    r.check("SIGTERM: exit status %s" % rc, rc == 0, d.log_text()[-1500:])
     return r.finish()
 
 

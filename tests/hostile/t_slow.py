@@ -135,6 +135,42 @@ def main():
     rc = d.stop()
     r.check("SIGTERM: exit status %s" % rc, rc == 0)
 
+    # More trickling clients than --max-connections: once the timeout has
+    # passed they should be gone and the slots free for others.
+    cap = 32
+    r.section("slowloris past --max-connections %d: %d connections trickle headers" % (cap, cap + 16))
+    d = hlib.Daemon("slowloris-cap", ["--timeout", str(TIMEOUT), "--max-connections", str(cap)]).start()
+    st, _, ref = solve(d.port, GOOD)
+    socks = [hlib.connect(d.port) for _ in range(cap + 16)]
+    stop.clear()
+    closed_at = [None] * len(socks)
+    threads = [threading.Thread(target=trickle, args=(i, s)) for i, s in enumerate(socks)]
+    for t in threads:
+        t.start()
+    seen = []
+    t0 = time.time()
+    while time.time() - t0 < duration:
+        st, _, body = solve(d.port, GOOD, timeout=5)
+        seen.append((time.time() - t0, st))
+        time.sleep(0.5)
+    stop.set()
+    for t in threads:
+        t.join()
+    for s in socks:
+        s.close()
+    late = [st for t, st in seen if t > TIMEOUT + slack]
+    r.note("slowloris with %d trickling connections and --max-connections %d: normal clients got %s "
+           "(after %.0f s: %s)" % (cap + 16, cap, {k: [x[1] for x in seen].count(k) for k in set(x[1] for x in seen)},
+                                   TIMEOUT + slack, {k: late.count(k) for k in set(late)}))
+    known.check("once the timeout has passed, normal clients are served again (%d of %d late requests 200)" %
+                (late.count(200), len(late)), late and all(x == 200 for x in late),
+                "the trickling clients keep every --max-connections slot; the others get 503 overloaded",
+                "the same: no deadline for a request's headers, so a few dozen slowloris clients deny service")
+    st, _, body = solve(d.port, GOOD)
+    r.check("after they stop, a normal request is answered", st == 200 and body == ref)
+    rc = d.stop()
+    r.check("SIGTERM: exit status %s" % rc, rc == 0)
+
     r.section("%d idle connections held open, --max-connections 4096, --timeout 10" % IDLE)
     soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
     want_hard = hard
@@ -204,14 +240,19 @@ def main():
     except OSError:
         pass
     opened_in = time.time() - t0
-    time.sleep(0.3 * hlib.SLOW)
+    time.sleep(1.0 * hlib.SLOW)
     shed = d.metric("gaussrx_connections_shed_total")
+    still = d.metric("gaussrx_open_connections")
+    dropped = 0
+    for s in held:
+        took, _ = hlib.wait_closed(s, 0.001)
+        dropped += took is not None
     t0 = time.time()
     st, hdr, body = solve(d.port, GOOD, timeout=30)
-    r.note("default --max-connections (%s), %d idle connections tried: %d connected in %.1f s (the rest wait "
-           "in the listen backlog), %s shed; a normal client then got %s %s after %.1f s" %
-           ((d.event("listening") or {}).get("max_connections"), IDLE, len(held), opened_in, shed, st,
-            hlib.error_code(body)[0] or "", time.time() - t0))
+    r.note("default --max-connections (%s), %d idle connections: %d connected in %.1f s; the daemon keeps %s "
+           "open, has closed %d at once, counts %s shed; a normal client then got %s %s after %.2f s" %
+           ((d.event("listening") or {}).get("max_connections"), IDLE, len(held), opened_in, still, dropped, shed,
+            st, hlib.error_code(body)[0] or "", time.time() - t0))
     for s in held:
         s.close()
     rc = d.stop()
