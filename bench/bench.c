@@ -64,8 +64,10 @@ static gx_system_def make_system(size_t L, int friction)
         snprintf(nm, 32, "load-%zu", i);
         ld->body.name = nm;
         ld->body.mass = 1e3 + 4e4 * urand();
-        ld->body.inertia[0][0] = 1e4 * (1 + urand()); ld->body.inertia[1][1] = 1e6 * (1 + urand());
-        ld->body.inertia[2][2] = 1e6 * (1 + urand());
+        /* a slender body: Iyy ≈ Izz ≫ Ixx, within the triangle inequality |Iyy − Izz| ≤ Ixx */
+        ld->body.inertia[0][0] = 1e4 * (1 + urand());
+        ld->body.inertia[1][1] = 1e6 * (1 + urand());
+        ld->body.inertia[2][2] = ld->body.inertia[1][1] + 0.9 * ld->body.inertia[0][0] * sym();
         double q[4] = {1 + sym(), 0.3 * sym(), 0.3 * sym(), 0.3 * sym()}, n = 0;
         for (int k = 0; k < 4; k++) n += q[k] * q[k];
         for (int k = 0; k < 4; k++) q[k] /= sqrt(n);

@@ -475,7 +475,9 @@ static jp_doc *parse(const char *json, size_t len, gx_error *err)
     jp_error je;
     jp_doc *doc = json ? jp_parse(json, len, &je) : NULL;
     if (!doc) {
-        gx_fail(err, GX_MALFORMED_JSON, "", "%s", json ? je.text : "no document");
+        /* the parser says so when memory, not the document, ran out */
+        int oom = json && !strcmp(je.text, "out of memory");
+        gx_fail(err, oom ? GX_INTERNAL : GX_MALFORMED_JSON, "", "%s", json ? je.text : "no document");
         if (err) { err->line = json && je.line > 0 ? je.line : 1; err->column = json && je.column > 0 ? je.column : 1; }
     }
     return doc;
