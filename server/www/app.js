@@ -106,9 +106,18 @@
       const c = text[k];
       if (c === '\n' || c === '\r') return 'a line break';
       if (c === '\t') return 'a tab';
+      if (c === '"') return 'a string';
       return "'" + c + "'";
     };
     const esc = (s) => s.replace(/~/g, '~0').replace(/\//g, '~1');
+    /* the token that stopped the scan starts its line: the comma that
+       should end the line before is the likely miss */
+    const missingComma = () => {
+      let k = i - 1;
+      while (k >= 0 && (text[k] === ' ' || text[k] === '\t' || text[k] === '\r')) k--;
+      if (k < 0 || text[k] !== '\n' || i >= n || '"{[-0123456789tfn'.indexOf(text[i]) < 0) return '';
+      return ' (a comma missing at the end of line ' + (lineCol(text, k).line) + '?)';
+    };
     const ws = () => {
       while (i < n) {
         const c = text.charCodeAt(i);
@@ -179,7 +188,7 @@
         ws();
         if (text[i] === ',') { i++; continue; }
         if (text[i] === '}') { i++; return; }
-        fail("expected ',' or '}' after a member, found " + describe(i));
+        fail("expected ',' or '}' after a member, found " + describe(i) + missingComma());
       }
     };
     const array = (ptr) => {
@@ -191,7 +200,7 @@
         ws();
         if (text[i] === ',') { i++; continue; }
         if (text[i] === ']') { i++; return; }
-        fail("expected ',' or ']' after an element, found " + describe(i));
+        fail("expected ',' or ']' after an element, found " + describe(i) + missingComma());
       }
     };
     try {
@@ -260,8 +269,16 @@
 
   function setMark(line) { markLine = line || 0; placeMark(); }
 
+  /* The drawing and the tables are of the text as it was solved: say so
+     once it changes. */
+  function markStale() {
+    if (results.dataset.state === 'empty') return;
+    results.dataset.stale = $('drawing').dataset.stale = '1';
+  }
+
   function loadText(text) {
     editor.value = text;
+    markStale();
     editor.scrollTop = 0;
     setMark(0);
     refreshGutter();
@@ -402,6 +419,8 @@
       }
       showVerdict(body, ' (' + (performance.now() - t0).toFixed(0) + ' ms).');
       render(local.request, body);
+      delete results.dataset.stale;
+      delete $('drawing').dataset.stale;
       if (hasFriction(local.request, body)) {
         $('plot-box').hidden = false;
         drawPlotMessage('solving with both methods …');
@@ -855,16 +874,25 @@
     g.push(sv('text', {class: 'axis-label', x: 14, y: (T + H - B) / 2, transform: `rotate(-90 14 ${(T + H - B) / 2})`, 'text-anchor': 'middle'}, 'relative change'));
     g.push(sv('line', {class: 'tolerance', x1: L, y1: Y(tol), x2: W - R, y2: Y(tol)}));
     g.push(sv('text', {class: 'tick tol', x: L + 6, y: Y(tol) - 4, 'text-anchor': 'start'}, 'tolerance ' + tol));
-    series.forEach((s, n) => {
+    /* a marker: circles for fixed_point, squares for accelerated (drawn
+       first and wider, so that where the two agree both stay visible) */
+    const mark = (cls, method, x, y, title) => method === 'accelerated'
+      ? sv('rect', {class: cls, x: x - 3.2, y: y - 3.2, width: 6.4, height: 6.4}, title && sv('title', {}, title))
+      : sv('circle', {class: cls, cx: x, cy: y, r: 3.2}, title && sv('title', {}, title));
+    const drawOrder = series.slice().sort((a, b) => (b.method === 'accelerated') - (a.method === 'accelerated'));
+    for (const s of drawOrder) {
       const cls = 'series ' + s.method;
       const pts = s.pts.map((p) => X(p.it).toFixed(1) + ',' + Y(p.rc).toFixed(1)).join(' ');
       g.push(sv('polyline', {class: cls, points: pts, 'data-method': s.method, 'data-points': s.pts.length}));
       for (const p of s.pts)
-        g.push(p.rc > 0 ? sv('circle', {class: cls, cx: X(p.it), cy: Y(p.rc), r: 3.2}, sv('title', {}, s.method + ' ' + p.it + ': ' + fmt(p.rc)))
+        g.push(p.rc > 0 ? mark(cls, s.method, X(p.it), Y(p.rc), s.method + ' ' + p.it + ': ' + fmt(p.rc))
           : sv('path', {class: cls + ' zero', d: `M${X(p.it) - 4},${Y(p.rc) + 3}L${X(p.it) + 4},${Y(p.rc) + 3}L${X(p.it)},${Y(p.rc) - 4}z`}, sv('title', {}, s.method + ' ' + p.it + ': exactly 0')));
+    }
+    series.forEach((s, n) => {
+      const cls = 'series ' + s.method;
       const ly = T + 18 + n * 44;
       g.push(sv('line', {class: cls, x1: W - R + 14, y1: ly, x2: W - R + 40, y2: ly}));
-      g.push(sv('circle', {class: cls, cx: W - R + 27, cy: ly, r: 3.2}));
+      g.push(mark(cls, s.method, W - R + 27, ly));
       g.push(sv('text', {class: 'legend', x: W - R + 46, y: ly + 4, 'data-method': s.method}, s.method));
       g.push(sv('text', {class: 'legend small', x: W - R + 46, y: ly + 20, 'data-method': s.method, 'data-iterations': s.f.iterations ?? ''},
         s.error ? s.error.code : (s.f.iterations ?? 0) + ' iterations, ' + (s.f.converged ? 'converged' : 'not converged')));
@@ -893,7 +921,7 @@
       ev.target.value = '';
     };
     $('autocheck').onchange = () => scheduleCheck(0);
-    editor.addEventListener('input', () => { refreshGutter(); scheduleCheck(); });
+    editor.addEventListener('input', () => { refreshGutter(); markStale(); scheduleCheck(); });
     editor.addEventListener('scroll', placeMark);
     editor.addEventListener('keydown', (ev) => {
       if (ev.key === 'Enter' && (ev.ctrlKey || ev.metaKey)) { ev.preventDefault(); solve(); }
