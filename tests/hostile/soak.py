@@ -148,6 +148,16 @@ def main():
         return r.finish()
     final_kb = d.rss_kb()
     peak_kb = max(kb for _, kb in samples) if samples else 0
+
+    def around(t):
+        """The median of the samples within 1 s of t: one sample is noisy
+        (glibc's arenas grow and trim as the threads allocate)."""
+        near = sorted(kb for el, kb in samples if abs(el - t) <= 1.0)
+        return near[len(near) // 2] if near else None
+
+    baseline = around(BASELINE_AT) or baseline
+    last_t = max((el for el, _ in samples if el < SECONDS - 0.5), default=None)
+    end_kb = (around(last_t - 1.0) if last_t is not None else None) or end_kb
     v, i = parse(out.get("valid", "")), parse(out.get("invalid", ""))
     for kind, res in (("valid", v), ("invalid", i)):
         r.check("wrk (%s) ran and reported" % kind, res is not None, out.get(kind, "")[-1500:])
@@ -171,7 +181,7 @@ def main():
             (server_5xx, sum(d.request_lines.values()), server_0), server_5xx == 0)
     errs = sum(v[k] + i[k] for k in ("connect", "read", "write", "timeout"))
     r.check("no socket errors or timeouts (%d)" % errs, errs == 0)
-    r.note("VmRSS: %d kB after %.0f s, %d kB at the end, %d kB peak, %d kB after wrk stopped" %
+    r.note("VmRSS (median within 1 s): %d kB after %.0f s, %d kB at the end, %d kB peak, %d kB after wrk stopped" %
            (baseline or 0, BASELINE_AT, end_kb, peak_kb, final_kb))
     if baseline:
         change = (end_kb - baseline) / baseline

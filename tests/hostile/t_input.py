@@ -10,7 +10,6 @@ unknown methods and paths, and a few malformed requests MHD answers itself.
 
 import json
 import os
-import select
 import sys
 import time
 

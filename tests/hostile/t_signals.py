@@ -5,7 +5,6 @@ same port (SO_REUSEADDR: it starts cleanly and serves).
 
     BUILD=build python3 tests/hostile/t_signals.py     last line "N passed, N failed"
 
-HOSTILE_STRICT=1 counts the known failures as failures.
 """
 
 import errno
@@ -45,7 +44,7 @@ def probe_connect(port):
     return "answered %d" % resp.status if resp else "accepted, then closed unanswered"
 
 
-def sigterm_during_load(r, known):
+def sigterm_during_load(r):
     r.section("SIGTERM during load")
     fixtures = [json.loads(hlib.read(p)) for p in hlib.fixture_paths()] or [catalogue.base()]
     batch = json.dumps({"cases": fixtures * 150}).encode()
@@ -172,15 +171,12 @@ def sigterm_during_load(r, known):
             (MARGIN, tally(before)), before and all(k == "ok" for k in before))
     r.check("no wrong answers, before or after the signal",
             not any(k.startswith("wrong") for k in before + around + after), tally(before + around + after))
-    known.check("after the signal, new connections are refused (probe: %s)" % probe, probe == "refused",
-                "the kernel accepted the connection, and it was closed unanswered when the daemon stopped",
-                "gxd_http_quiesce() keeps the listening socket open until gxd_http_stop() (MHD_quiesce_daemon "
-                "only stops accepting): the kernel still completes handshakes into the backlog, and those "
-                "clients are reset at exit instead of refused")
-    known.check("after the signal, no load client is accepted and then left unanswered (%d)" %
-                after.count("unanswered"), after.count("unanswered") == 0,
-                "%d connections made after SIGTERM got no answer" % after.count("unanswered"),
-                "the same: the listening socket stays open while the daemon drains")
+    # The quiesced listening socket is shut (fixed in fd3fa48: before it the
+    # kernel went on completing handshakes into the backlog, reset at exit).
+    r.check("after the signal, new connections are refused (probe: %s)" % probe, probe == "refused",
+            "the kernel accepted the connection, and it was answered or closed unanswered")
+    r.check("after the signal, no load client is accepted (%s)" % tally(after),
+            all(k == "refused" for k in after), tally(after))
     r.check("exit status 0 (%s), within --shutdown-timeout (%.1f s)" % (rc, exit_after),
             rc == 0 and exit_after < 30 * hlib.SLOW)
 
@@ -218,10 +214,8 @@ def sigkill_restart(r):
 
 def main():
     r = hlib.Runner("t_signals")
-    known = hlib.Known(r)
-    sigterm_during_load(r, known)
+    sigterm_during_load(r)
     sigkill_restart(r)
-    known.report()
     return r.finish()
 
 

@@ -8,8 +8,7 @@ after each the daemon answers the next normal request.
 
     BUILD=build python3 tests/hostile/t_slow.py      last line "N passed, N failed"
 
-HOSTILE_IDLE (default 2000) idle connections; HOSTILE_STRICT=1 counts the
-known failures (listed at the end) as failures.
+HOSTILE_IDLE (default 2000) idle connections.
 """
 
 import os
@@ -47,7 +46,6 @@ def served_meanwhile(port, ref, seconds, every=0.25):
 
 def main():
     r = hlib.Runner("t_slow")
-    known = hlib.Known(r)
     hlib.raise_own_nofile()
     slack = 3.0 * hlib.SLOW
 
@@ -123,13 +121,13 @@ def main():
         s.close()
     r.check("others served during the slowloris (%d requests, worst %.3f s)" % (n, worst), ok and worst < 1.0)
     shut = [c for c in closed_at if c is not None]
-    known.check("slowloris connections closed after the timeout (%d of %d closed within %d s; at %s)" %
-                (len(shut), len(socks), duration, ", ".join("%.1f" % c for c in shut) or "-"),
-                len(shut) == len(socks) and max(shut) <= TIMEOUT + slack,
-                "still open %d s after they began, at one header byte a second" % duration,
-                "--timeout is MHD's inactivity timeout (MHD_OPTION_CONNECTION_TIMEOUT): a client sending "
-                "a header byte a second is never idle and keeps its connection (and a --max-connections "
-                "slot) as long as it likes; enough of them and every other client gets 503")
+    # Headers must be in within --timeout (fixed in fd3fa48: before it,
+    # --timeout was only MHD's inactivity timeout and a byte a second kept a
+    # connection forever).
+    r.check("slowloris connections closed after the timeout (%d of %d closed within %d s; at %s)" %
+            (len(shut), len(socks), duration, ", ".join("%.1f" % c for c in shut) or "-"),
+            len(shut) == len(socks) and max(shut) <= TIMEOUT + slack,
+            "still open %d s after they began, at one header byte a second" % duration)
     st, _, body = solve(d.port, GOOD)
     r.check("after the slowloris, a normal request is answered", st == 200 and body == ref)
     rc = d.stop()
@@ -162,10 +160,9 @@ def main():
     r.note("slowloris with %d trickling connections and --max-connections %d: normal clients got %s "
            "(after %.0f s: %s)" % (cap + 16, cap, {k: [x[1] for x in seen].count(k) for k in set(x[1] for x in seen)},
                                    TIMEOUT + slack, {k: late.count(k) for k in set(late)}))
-    known.check("once the timeout has passed, normal clients are served again (%d of %d late requests 200)" %
-                (late.count(200), len(late)), late and all(x == 200 for x in late),
-                "the trickling clients keep every --max-connections slot; the others get 503 overloaded",
-                "the same: no deadline for a request's headers, so a few dozen slowloris clients deny service")
+    r.check("once the timeout has passed, normal clients are served again (%d of %d late requests 200)" %
+            (late.count(200), len(late)), late and all(x == 200 for x in late),
+            "the trickling clients keep every --max-connections slot; the others get 503 overloaded")
     st, _, body = solve(d.port, GOOD)
     r.check("after they stop, a normal request is answered", st == 200 and body == ref)
     rc = d.stop()
@@ -258,7 +255,6 @@ def main():
     rc = d.stop()
     r.check("default limits: SIGTERM, exit status %s" % rc, rc == 0)
 
-    known.report()
     return r.finish()
 
 
