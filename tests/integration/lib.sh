@@ -25,6 +25,7 @@ section() { printf '%s\n' "== $1"; }
 start_daemon() {
     local name=$1; shift
     DLOG=$OUT/$name.log
+    : > "$DLOG"                      # exists before the first look at it
     # GAUSSRXD_WRAP: e.g. valgrind; unquoted on purpose (a command with options).
     $GAUSSRXD_WRAP "$GAUSSRXD" --port 0 "$@" 2> "$DLOG" &
     DPID=$!
