@@ -136,7 +136,7 @@ static enum MHD_Result send_reply(conn *c)
     if (ret == MHD_YES)
         atomic_fetch_add(&g_replying, 1);
     c->queued = ret == MHD_YES;
-    c->bytes_out = f ? f->len : c->out.len;
+    c->bytes_out = strcmp(c->method, "HEAD") == 0 ? 0 : f ? f->len : c->out.len;
     return ret;
 }
 

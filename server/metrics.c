@@ -174,7 +174,7 @@ static int render_requests(gx_buf *out)
 static int render_histogram(gx_buf *out)
 {
     const char *h = "gaussrx_http_request_duration_seconds";
-    int rc = appendf(out, "# HELP %s Time from the request line to the end of the reply.\n"
+    int rc = appendf(out, "# HELP %s From the end of the request's headers to the reply sent.\n"
                           "# TYPE %s histogram\n", h, h);
     for (unsigned e = 0; e < GXD_EP_COUNT; e++) {
         uint64_t cum = 0, n = 0;
