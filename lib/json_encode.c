@@ -11,17 +11,32 @@ typedef struct out {
     int failed;
 } out;
 
-static void put(out *o, const char *s, size_t n)
+/* Appends inline; the terminating NUL is written once, by finish(). */
+static inline void put(out *o, const char *s, size_t n)
 {
-    if (!o->failed && gx_buf_append(o->b, s, n)) o->failed = 1;
+    gx_buf *b = o->b;
+    if (b->len + n + 1 > b->cap && (o->failed || gx_buf_reserve(b, n))) {
+        o->failed = 1;
+        return;
+    }
+    memcpy(b->data + b->len, s, n);
+    b->len += n;
 }
 #define PUT(o, lit) put(o, lit, sizeof(lit) - 1)
 
-static void num(out *o, double v)
+static inline void num(out *o, double v)
 {
-    if (o->failed || gx_buf_reserve(o->b, 32)) { o->failed = 1; return; }
-    o->b->len += (size_t)gx_format_double(v, o->b->data + o->b->len);
-    o->b->data[o->b->len] = '\0';
+    gx_buf *b = o->b;
+    if (b->len + 33 > b->cap && (o->failed || gx_buf_reserve(b, 32))) {
+        o->failed = 1;
+        return;
+    }
+    if (v == 0.0 && !signbit(v)) {   /* most moments of ball joints, most friction */
+        memcpy(b->data + b->len, "0.0", 3);
+        b->len += 3;
+        return;
+    }
+    b->len += (size_t)gx_format_double(v, b->data + b->len);
 }
 
 static void str(out *o, const char *s)
@@ -46,11 +61,12 @@ static void str(out *o, const char *s)
     PUT(o, "\"");
 }
 
-static void key(out *o, const char *k)
-{
-    str(o, k);
-    PUT(o, ":");
-}
+/* Our own keys are literals without escapes: written pre-quoted. */
+#define KEY(o, k) PUT(o, "\"" k "\":")
+#define KVEC(o, k, v) (KEY(o, k), vec(o, (v), 3))
+#define KNUM(o, k, v) (KEY(o, k), num(o, (v)))
+#define KINT(o, k, v) (KEY(o, k), integer(o, (v)))
+#define KSTR(o, k, v) (KEY(o, k), str(o, (v)))
 
 static void vec(out *o, const double *v, int n)
 {
@@ -62,41 +78,18 @@ static void vec(out *o, const double *v, int n)
     PUT(o, "]");
 }
 
-static void kvec(out *o, const char *k, const double *v)
-{
-    key(o, k);
-    vec(o, v, 3);
-}
-
-static void knum(out *o, const char *k, double v)
-{
-    key(o, k);
-    num(o, v);
-}
-
-static void kint(out *o, const char *k, long v)
+static void integer(out *o, long v)
 {
     char t[24];
-    key(o, k);
     int n = snprintf(t, sizeof t, "%ld", v);
     put(o, t, (size_t)n);
 }
 
 /* line and column are known only for malformed JSON: null otherwise */
-static void kint_or_null(out *o, const char *k, int v)
+static void int_or_null(out *o, int v)
 {
-    if (v > 0) {
-        kint(o, k, v);
-    } else {
-        key(o, k);
-        PUT(o, "null");
-    }
-}
-
-static void kstr(out *o, const char *k, const char *v)
-{
-    key(o, k);
-    str(o, v);
+    if (v > 0) integer(o, v);
+    else PUT(o, "null");
 }
 
 static void rows(out *o, const double *m, int n)
@@ -114,17 +107,17 @@ static const char *load_name(const gx_system *sys, size_t i) { return gx_system_
 static void joint(out *o, const gx_system *sys, const gx_joint_result *j)
 {
     PUT(o, "{");
-    kstr(o, "load", load_name(sys, j->load));
+    KSTR(o, "load", load_name(sys, j->load));
     PUT(o, ",");
-    kstr(o, "type", gx_joint_type_name(j->type));
+    KSTR(o, "type", gx_joint_type_name(j->type));
     PUT(o, ",");
-    kvec(o, "force", j->force);
+    KVEC(o, "force", j->force);
     PUT(o, ",");
-    kvec(o, "moment", j->moment);
+    KVEC(o, "moment", j->moment);
     PUT(o, ",");
-    kvec(o, "force_load_axes", j->force_load_axes);
+    KVEC(o, "force_load_axes", j->force_load_axes);
     PUT(o, ",");
-    kvec(o, "moment_load_axes", j->moment_load_axes);
+    KVEC(o, "moment_load_axes", j->moment_load_axes);
     PUT(o, ",\"basis\":{\"translation\":");
     rows(o, &j->basis_translation[0][0], j->n_translation);
     PUT(o, ",\"rotation\":");
@@ -134,15 +127,15 @@ static void joint(out *o, const gx_system *sys, const gx_joint_result *j)
     PUT(o, ",\"rotation\":");
     vec(o, j->multipliers_rotation, j->n_rotation);
     PUT(o, "},\"friction\":{");
-    kstr(o, "state", gx_friction_state_name(j->state));
+    KSTR(o, "state", gx_friction_state_name(j->state));
     PUT(o, ",");
-    kstr(o, "slide", gx_friction_state_name(j->slide));
+    KSTR(o, "slide", gx_friction_state_name(j->slide));
     PUT(o, ",");
-    kstr(o, "turn", gx_friction_state_name(j->turn));
+    KSTR(o, "turn", gx_friction_state_name(j->turn));
     PUT(o, ",");
-    kvec(o, "force", j->friction_force);
+    KVEC(o, "force", j->friction_force);
     PUT(o, ",");
-    kvec(o, "moment", j->friction_moment);
+    KVEC(o, "moment", j->friction_moment);
     PUT(o, "}}");
 }
 
@@ -158,9 +151,9 @@ static void joints(out *o, const gx_system *sys, const gx_joint_result *js, size
 
 static void body_motion(out *o, const gx_body_motion *m)
 {
-    kvec(o, "linear", m->linear);
+    KVEC(o, "linear", m->linear);
     PUT(o, ",");
-    kvec(o, "angular", m->angular);
+    KVEC(o, "angular", m->angular);
 }
 
 static void motion(out *o, const gx_system *sys, const gx_motion *m)
@@ -172,7 +165,7 @@ static void motion(out *o, const gx_system *sys, const gx_motion *m)
     for (size_t i = 0; i < n; i++) {
         if (i) PUT(o, ",");
         PUT(o, "{");
-        kstr(o, "name", load_name(sys, i));
+        KSTR(o, "name", load_name(sys, i));
         PUT(o, ",");
         body_motion(o, &m->loads[i]);
         PUT(o, "}");
@@ -183,12 +176,14 @@ static void motion(out *o, const gx_system *sys, const gx_motion *m)
 static void least_constraint(out *o, const gx_system *sys, const gx_solution *s)
 {
     PUT(o, "{");
-    knum(o, "min_delta_z", s->min_delta_z);
+    KNUM(o, "min_delta_z", s->min_delta_z);
     PUT(o, ",\"by_body\":{");
     size_t n = gx_system_load_count(sys);
     for (size_t b = 0; b <= n; b++) {
         if (b) PUT(o, ",");
-        knum(o, gx_system_body_name(sys, b), s->delta_z_by_body[b]);
+        str(o, gx_system_body_name(sys, b));
+        PUT(o, ":");
+        num(o, s->delta_z_by_body[b]);
     }
     PUT(o, "}}");
 }
@@ -201,26 +196,26 @@ static void history(out *o, const gx_system *sys, const gx_solution *s)
         const gx_iteration *it = &f->history[k];
         if (k) PUT(o, ",");
         PUT(o, "{");
-        kint(o, "iteration", it->iteration);
+        KINT(o, "iteration", it->iteration);
         PUT(o, ",\"relative_change\":");
         if (it->has_relative_change) num(o, it->relative_change);
         else PUT(o, "null");
         PUT(o, ",");
-        knum(o, "min_delta_z", it->min_delta_z);
+        KNUM(o, "min_delta_z", it->min_delta_z);
         PUT(o, ",\"joints\":[");
         for (size_t j = 0; j < s->n_joints; j++) {
             const gx_history_joint *h = &it->joints[j];
             if (j) PUT(o, ",");
             PUT(o, "{");
-            kstr(o, "load", load_name(sys, s->joints[j].load));
+            KSTR(o, "load", load_name(sys, s->joints[j].load));
             PUT(o, ",");
-            kvec(o, "force", h->force);
+            KVEC(o, "force", h->force);
             PUT(o, ",");
-            kvec(o, "moment", h->moment);
+            KVEC(o, "moment", h->moment);
             PUT(o, ",");
-            kvec(o, "friction_force", h->friction_force);
+            KVEC(o, "friction_force", h->friction_force);
             PUT(o, ",");
-            kvec(o, "friction_moment", h->friction_moment);
+            KVEC(o, "friction_moment", h->friction_moment);
             PUT(o, "}");
         }
         PUT(o, "]}");
@@ -235,11 +230,11 @@ static void friction_report(out *o, const gx_system *sys, const gx_solution *s)
     if (f->converged) PUT(o, "true");
     else PUT(o, "false");
     PUT(o, ",");
-    kstr(o, "method", gx_friction_method_name(f->method));
+    KSTR(o, "method", gx_friction_method_name(f->method));
     PUT(o, ",");
-    kint(o, "iterations", f->iterations);
+    KINT(o, "iterations", f->iterations);
     PUT(o, ",");
-    kint(o, "rounds", f->rounds);
+    KINT(o, "rounds", f->rounds);
     PUT(o, ",\"history\":");
     history(o, sys, s);
     PUT(o, "}");
@@ -260,28 +255,28 @@ static void separation(out *o, const gx_system *sys, const gx_separation *sp)
     if (sp->friction_after.converged) PUT(o, "true");
     else PUT(o, "false");
     PUT(o, ",");
-    kint(o, "iterations", sp->friction_after.iterations);
+    KINT(o, "iterations", sp->friction_after.iterations);
     PUT(o, ",");
-    kstr(o, "method", gx_friction_method_name(sp->friction_after.method));
+    KSTR(o, "method", gx_friction_method_name(sp->friction_after.method));
     PUT(o, "},");
-    knum(o, "delta_s", sp->delta_s);
+    KNUM(o, "delta_s", sp->delta_s);
     PUT(o, ",");
-    knum(o, "energy_before", sp->energy_before);
+    KNUM(o, "energy_before", sp->energy_before);
     PUT(o, ",");
-    knum(o, "energy_after", sp->energy_after);
+    KNUM(o, "energy_after", sp->energy_after);
     PUT(o, ",");
-    knum(o, "min_delta_z_before", sp->min_delta_z_before);
+    KNUM(o, "min_delta_z_before", sp->min_delta_z_before);
     PUT(o, ",");
-    knum(o, "min_delta_z_after", sp->min_delta_z_after);
+    KNUM(o, "min_delta_z_after", sp->min_delta_z_after);
     PUT(o, ",\"relative_pole_accelerations\":[");
     for (size_t k = 0; k < sp->n_released; k++) {
         if (k) PUT(o, ",");
         PUT(o, "{");
-        kstr(o, "load", load_name(sys, sp->relative[k].load));
+        KSTR(o, "load", load_name(sys, sp->relative[k].load));
         PUT(o, ",");
-        kvec(o, "linear", sp->relative[k].linear);
+        KVEC(o, "linear", sp->relative[k].linear);
         PUT(o, ",");
-        kvec(o, "angular", sp->relative[k].angular);
+        KVEC(o, "angular", sp->relative[k].angular);
         PUT(o, "}");
     }
     PUT(o, "]}");
@@ -294,12 +289,12 @@ static void warnings(out *o, const gx_solution *s)
         const gx_warning *w = &s->warnings[k];
         if (k) PUT(o, ",");
         PUT(o, "{");
-        kstr(o, "code", w->code);
+        KSTR(o, "code", w->code);
         PUT(o, ",");
-        kstr(o, "message", w->message);
+        KSTR(o, "message", w->message);
         if (w->pointer[0]) {
             PUT(o, ",");
-            kstr(o, "pointer", w->pointer);
+            KSTR(o, "pointer", w->pointer);
         }
         PUT(o, "}");
     }
@@ -309,25 +304,25 @@ static void warnings(out *o, const gx_solution *s)
 static void diagnostics(out *o, const gx_diagnostics *d)
 {
     PUT(o, "{");
-    kint(o, "constraint_rows", d->constraint_rows);
+    KINT(o, "constraint_rows", d->constraint_rows);
     PUT(o, ",");
-    knum(o, "half_b_Ainv_b", d->half_b_Ainv_b);
+    KNUM(o, "half_b_Ainv_b", d->half_b_Ainv_b);
     PUT(o, ",");
-    knum(o, "half_x_A_x", d->half_x_A_x);
+    KNUM(o, "half_x_A_x", d->half_x_A_x);
     PUT(o, ",");
-    knum(o, "residual", d->residual);
+    KNUM(o, "residual", d->residual);
     PUT(o, ",");
-    knum(o, "backward_error", d->backward_error);
+    KNUM(o, "backward_error", d->backward_error);
     PUT(o, ",");
-    knum(o, "constraint_violation", d->constraint_violation);
+    KNUM(o, "constraint_violation", d->constraint_violation);
     PUT(o, ",");
-    knum(o, "condition_estimate", d->condition_estimate);
+    KNUM(o, "condition_estimate", d->condition_estimate);
     PUT(o, ",");
-    knum(o, "smallest_pivot", d->smallest_pivot);
+    KNUM(o, "smallest_pivot", d->smallest_pivot);
     PUT(o, ",");
-    kstr(o, "solver", gx_solver_name(d->solver));
+    KSTR(o, "solver", gx_solver_name(d->solver));
     PUT(o, ",");
-    kint(o, "refinement_steps", d->refinement_steps);
+    KINT(o, "refinement_steps", d->refinement_steps);
     PUT(o, "}");
 }
 
@@ -391,6 +386,7 @@ static int reindent(gx_buf *b, size_t from)
 
 static int finish(out *o, size_t from, int pretty)
 {
+    if (!o->failed) o->b->data[o->b->len] = '\0';   /* put() kept room for it */
     if (!o->failed && pretty && reindent(o->b, from)) o->failed = 1;
     return o->failed ? -1 : 0;
 }
@@ -401,7 +397,7 @@ int gx_encode_solution(const gx_system *sys, const gx_solution *s, long index, i
     size_t from = b->len;
     PUT(&o, "{");
     if (index >= 0) {
-        kint(&o, "index", index);
+        KINT(&o, "index", index);
         PUT(&o, ",");
     }
     PUT(&o, "\"status\":\"ok\",\"joints\":");
@@ -434,19 +430,21 @@ int gx_encode_error(const gx_error *err, long index, int pretty, gx_buf *b)
     size_t from = b->len;
     PUT(&o, "{");
     if (index >= 0) {
-        kint(&o, "index", index);
+        KINT(&o, "index", index);
         PUT(&o, ",");
     }
     PUT(&o, "\"status\":\"error\",\"error\":{");
-    kstr(&o, "code", gx_code_name(err->code));
+    KSTR(&o, "code", gx_code_name(err->code));
     PUT(&o, ",");
-    kstr(&o, "message", err->message);
+    KSTR(&o, "message", err->message);
     PUT(&o, ",");
-    kstr(&o, "pointer", err->pointer);
+    KSTR(&o, "pointer", err->pointer);
     PUT(&o, ",");
-    kint_or_null(&o, "line", err->line);
+    KEY(&o, "line");
+    int_or_null(&o, err->line);
     PUT(&o, ",");
-    kint_or_null(&o, "column", err->column);
+    KEY(&o, "column");
+    int_or_null(&o, err->column);
     PUT(&o, "}}");
     return finish(&o, from, pretty);
 }
