@@ -21,6 +21,7 @@
   const AUTO_CHECK_MAX = 1 << 20;     /* larger texts are checked on Solve only */
   const DRAW_MAX = 2000;              /* loads drawn */
   const ROWS_MAX = 500;               /* joints listed */
+  const LABELS_MAX = 60;              /* loads named and their arrows labelled */
   const LINE_PX = 18;                 /* editor line height: style.css */
   const SVGNS = 'http://www.w3.org/2000/svg';
 
@@ -230,25 +231,36 @@
 
   let markLine = 0;   /* the line of the error shown, 0 none */
 
+  /* The gutter holds the numbers of the lines in view only (a long text
+     would make hundreds of thousands of them), shifted with the scroll. */
+  let lineCount = 1;
+
   function refreshGutter() {
-    const lines = (editor.value.match(/\n/g) || []).length + 1;
-    if (gutter.dataset.lines !== String(lines)) {
-      const a = new Array(lines);
-      for (let k = 0; k < lines; k++) a[k] = k + 1;
-      gutter.textContent = a.join('\n');
-      gutter.dataset.lines = String(lines);
-    }
+    let n = 1;
+    for (let k = editor.value.indexOf('\n'); k >= 0; k = editor.value.indexOf('\n', k + 1)) n++;
+    lineCount = n;
+    gutter.dataset.lines = String(n);
     placeMark();
   }
 
+  function placeGutter() {
+    const first = Math.floor(editor.scrollTop / LINE_PX);
+    const rows = Math.ceil(editor.clientHeight / LINE_PX) + 2;
+    const a = [];
+    for (let k = first + 1; k <= Math.min(lineCount, first + rows); k++) a.push(k);
+    const text = a.join('\n');
+    if (gutter.textContent !== text) gutter.textContent = text;
+    gutter.style.transform = 'translateY(' + (-(editor.scrollTop - first * LINE_PX)) + 'px)';
+  }
+
   function placeMark() {
+    placeGutter();
     let mark = $('line-mark');
     if (!markLine) { if (mark) mark.remove(); return; }
     if (!mark) { mark = el('div', {id: 'line-mark', class: 'line-mark'}); $('editor-box').append(mark); }
     const top = 6 + (markLine - 1) * LINE_PX - editor.scrollTop;
     mark.style.top = top + 'px';
     mark.hidden = top < 0 || top > editor.clientHeight;
-    gutter.scrollTop = editor.scrollTop;
   }
 
   function goTo(pos, len) {
@@ -770,7 +782,12 @@
           labels.push({x: c[0], y: c[1] - 5, anchor: 'middle', cls: 'label ' + b.kind, text: t, body: true});
         }
       }
-      g.push(...placeLabels(labels, W, H));
+      /* past LABELS_MAX loads names and magnitudes would only hide each
+         other (and placing them costs the square of their number) */
+      const many = loads.length > LABELS_MAX;
+      g.push(...placeLabels(many ? labels.filter((l) => l.cls === 'label carrier') : labels, W, H));
+      if (many)
+        g.push(sv('text', {class: 'note', x: W - 8, y: 16, 'text-anchor': 'end'}, loads.length + ' loads: names and magnitudes are in the tables'));
       if (rq.loads && rq.loads.length > DRAW_MAX)
         g.push(sv('text', {class: 'note', x: 8, y: H - 8}, 'first ' + DRAW_MAX + ' of ' + rq.loads.length + ' loads drawn'));
       svg.replaceChildren(...g);
@@ -849,10 +866,16 @@
       const f = (r.body && r.body.friction) || {};
       const pts = (f.history || []).map((h, k) => ({it: h.iteration ?? k, rc: h.relative_change}))
         .filter((p) => typeof p.rc === 'number');
-      return {method: r.method, f, pts, error: r.body && r.body.status === 'error' ? r.body.error : null};
+      return {method: r.method, f, pts, body: r.body, error: r.body && r.body.status === 'error' ? r.body.error : null};
     });
     const all = series.flatMap((s) => s.pts);
-    if (!all.length) { drawPlotMessage('no friction iterations (the ideal solution already holds)'); svg.dataset.ready = '1'; return; }
+    if (!all.length) {
+      const stick = series.some((x) => ((x.body && x.body.joints) || []).some((j) => j.friction && j.friction.state === 'stick'));
+      drawPlotMessage('no friction iterations to plot: ' + series.map((x) => x.method + ' ' + (x.f.iterations ?? 0)).join(', ') +
+        (stick ? ' (the joints stick)' : ''));
+      svg.dataset.ready = '1';
+      return;
+    }
     const pos = all.map((p) => p.rc).filter((v) => v > 0).concat([tol]);
     let y0 = Math.floor(Math.log10(Math.min(...pos))), y1 = Math.ceil(Math.log10(Math.max(...pos)));
     if (all.some((p) => p.rc <= 0)) y0 = Math.min(y0, Math.log10(FLOOR));
@@ -923,6 +946,7 @@
     $('autocheck').onchange = () => scheduleCheck(0);
     editor.addEventListener('input', () => { refreshGutter(); markStale(); scheduleCheck(); });
     editor.addEventListener('scroll', placeMark);
+    window.addEventListener('resize', placeMark);
     editor.addEventListener('keydown', (ev) => {
       if (ev.key === 'Enter' && (ev.ctrlKey || ev.metaKey)) { ev.preventDefault(); solve(); }
       if (ev.key === 'Tab') {

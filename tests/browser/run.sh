@@ -5,6 +5,9 @@
 #   BUILD=build        where gaussrxd is
 #   CHROMIUM=/usr/bin/chromium
 #   GAUSSRXD_WRAP      runs the daemon under a tool, e.g. "valgrind -q"
+#   GAUSSRX_SHARED     shared/ with fixtures/ (default: beside the repository,
+#                      as for the integration tests); each fixture is pasted,
+#                      solved and checked too
 # Prints "N passed, N failed" last; exits 1 on a failure, 2 when it cannot run.
 set -u
 HERE=$(cd "$(dirname "$0")" && pwd)
@@ -22,8 +25,14 @@ cannot() { echo "tests/browser: $*" >&2; echo "0 passed, 1 failed"; exit 2; }
 command -v node > /dev/null || cannot "node is needed (make deps)"
 [ -d "$HERE/node_modules/playwright-core" ] || cannot "playwright-core is not installed: cd tests/browser && npm ci"
 
+TOP=$(git rev-parse --show-toplevel 2> /dev/null || echo "$ROOT")
+SHARED=${GAUSSRX_SHARED:-$TOP/../shared}
+FIXTURES=
+ls "$SHARED"/fixtures/*.request.json > /dev/null 2>&1 && FIXTURES=$(cd "$SHARED/fixtures" && pwd)
+[ -n "$FIXTURES" ] || echo "tests/browser: no fixtures in $SHARED/fixtures: the examples only" >&2
+
 mkdir -p "$OUT"
-rm -f "$OUT"/*.png
+rm -f "$OUT"/*.png "$OUT"/fixtures/*.png
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/gaussrx-browser.XXXXXX")
 DPID=
 cleanup() {
@@ -50,7 +59,8 @@ done
 
 # TMPDIR: playwright makes chromium's fresh user-data dir under it.
 TMPDIR=$WORK node "$HERE/workbench.test.mjs" \
-    --base "http://127.0.0.1:$PORT" --chromium "$CHROMIUM" --out "$OUT" --root "$ROOT"
+    --base "http://127.0.0.1:$PORT" --chromium "$CHROMIUM" --out "$OUT" --root "$ROOT" \
+    ${FIXTURES:+--fixtures "$FIXTURES"}
 rc=$?
 if ! kill -0 "$DPID" 2> /dev/null; then
     echo "tests/browser: gaussrxd died during the test (log: $OUT/daemon.log)" >&2

@@ -4,7 +4,7 @@
 // Run by run.sh (which starts gaussrxd): node workbench.test.mjs --base URL
 //   --chromium PATH --out DIR --root REPO
 import {chromium} from 'playwright-core';
-import {readFile} from 'node:fs/promises';
+import {mkdir, readFile, readdir} from 'node:fs/promises';
 import path from 'node:path';
 
 const arg = (name, dflt) => {
@@ -15,6 +15,7 @@ const BASE = arg('base');
 const CHROMIUM = arg('chromium', '/usr/bin/chromium');
 const OUT = arg('out', 'tests/out/browser');
 const ROOT = arg('root', '.');
+const FIXTURES = arg('fixtures', '');   // the shared request fixtures, if given
 const TIMEOUT = 20000;
 
 // Numbers on the page carry 7 significant digits: parsed back, each is the
@@ -110,7 +111,25 @@ async function exampleCase(page, ex) {
   await page.waitForSelector('#messages[data-kind="ok"], #messages[data-kind="warn"], #messages[data-kind="error"]', {timeout: TIMEOUT});
   const verdict = await page.$eval('#messages', (m) => ({kind: m.dataset.kind, text: m.textContent}));
   check(`${ex.id}: the daemon's verdict while editing is "valid"`, verdict.kind !== 'error' && /valid/.test(verdict.text), verdict.text);
+  await solvedCase(page, ex.id, path.join(OUT, ex.id));
+}
 
+// A fixture of the shared contract pasted into the editor, solved, checked.
+async function fixtureCase(page, file) {
+  const id = path.basename(file, '.request.json');
+  section('fixture ' + id);
+  const text = await readFile(file, 'utf8');
+  await typeAndWait(page, text, 'ok').catch(async () => {
+    // a fixture whose solution carries a warning is "warn", not "ok"
+    await page.waitForSelector('#messages[data-kind="warn"]', {timeout: 1000});
+  });
+  await solvedCase(page, 'fixture ' + id, path.join(OUT, 'fixtures', id));
+}
+
+// Solve what is in the editor and compare the page with the API; shot: the
+// screenshots' path without ".png".
+async function solvedCase(page, name, shotBase) {
+  const ex = {id: name};
   await page.click('#solve');
   await page.waitForSelector('#results[data-state="done"]', {timeout: TIMEOUT});
   const text = await page.inputValue('#editor');
@@ -221,15 +240,21 @@ async function exampleCase(page, ex) {
       const n = a.friction.history.filter((h) => typeof h.relative_change === 'number').length;
       const line = plot.find((p) => p.method === m);
       const leg = legend.find((l) => l.method === m);
+      if (n === 0 && a.friction.iterations === 0) {
+        // friction that holds from the ideal solution on: nothing to plot
+        const note = await page.textContent('#friction-plot');
+        check(`${ex.id}: ${m} needs no friction iteration, and the plot says so`, !line && /no friction iterations/.test(note), note);
+        continue;
+      }
       check(`${ex.id}: the plot has the ${m} curve, ${n} points and ${a.friction.iterations} iterations as the API's`,
         line && line.n === n && line.pts.split(' ').length === n && leg && +leg.it === a.friction.iterations,
         JSON.stringify({line, leg, n, it: a.friction.iterations}));
     }
   }
 
-  const shot = path.join(OUT, ex.id + '.png');
+  const shot = shotBase + '.png';
   await page.screenshot({path: shot, fullPage: true});
-  await page.locator('#drawing').screenshot({path: path.join(OUT, ex.id + '-system.png')});
+  await page.locator('#drawing').screenshot({path: shotBase + '-system.png'});
   check(`${ex.id}: screenshot ${path.relative(ROOT, shot)}`, true);
 }
 
@@ -355,6 +380,7 @@ async function main() {
       errors.push(m.text() + ' (' + m.location().url + ')');
     });
     page.on('request', (rq) => { if (!rq.url().startsWith(BASE + '/')) foreign.push(rq.url()); });
+    await mkdir(path.join(OUT, 'fixtures'), {recursive: true});
     section('page');
     const resp = await page.goto(BASE + '/', {waitUntil: 'load'});
     check('the page loads', resp && resp.status() === 200);
@@ -366,6 +392,11 @@ async function main() {
 
     for (const ex of EXAMPLES) await exampleCase(page, ex);
     await validationCases(page);
+    if (FIXTURES) {
+      const files = (await readdir(FIXTURES).catch(() => [])).filter((f) => f.endsWith('.request.json')).sort();
+      check(`the shared fixtures are found in ${FIXTURES}`, files.length > 0);
+      for (const f of files) await fixtureCase(page, path.join(FIXTURES, f));
+    }
 
     section('page, all along');
     check('no script errors on the page', errors.length === 0, errors.slice(0, 5).join('\n       '));
