@@ -8,6 +8,7 @@
  * signal cuts that short), answers batches still queued with 503, stops and
  * exits 0.
  */
+#include <malloc.h>
 #include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
@@ -25,6 +26,16 @@
 #include "routes.h"
 
 /* Many connections need many descriptors: take the hard limit. */
+/* A batch's parse tree and buffers are tens of MiB, freed at its end. By
+   default glibc gives blocks that large back to the kernel, and the next
+   batch pays a page fault per 4 KiB to get them again: half the parse time of
+   a 10,000-case batch (make bench). Keep them in the heap instead. */
+static void keep_freed_memory(void)
+{
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    mallopt(M_TRIM_THRESHOLD, 512 << 20);
+}
+
 static unsigned long raise_nofile(void)
 {
     struct rlimit rl;
@@ -175,6 +186,7 @@ int main(int argc, char **argv)
         return 1;
     }
     signal(SIGPIPE, SIG_IGN);      /* a client gone mid-reply is an error code, not a death */
+    keep_freed_memory();
     unsigned long fds = raise_nofile();
     return serve(&cfg, fds, &set);
 }
