@@ -2,9 +2,11 @@
  * Options are one table: flag, environment variable, kind, bounds, help. Loading
  * walks it twice (environment, then argv) so the precedence is in one place.
  */
+#define _GNU_SOURCE   /* sched_getaffinity, CPU_COUNT */
 #include "config.h"
 
 #include <ctype.h>
+#include <sched.h>
 #include <errno.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -67,9 +69,14 @@ const char *gxd_log_format_name(gxd_log_format f)
     return (unsigned)f < 3 ? LOG_FORMATS[f] : "?";
 }
 
+/* The CPUs this process may run on: in a container limited by cpuset (or
+   taskset), fewer than the machine has online. */
 static unsigned online_cpus(void)
 {
     long n = sysconf(_SC_NPROCESSORS_ONLN);
+    cpu_set_t set;
+    if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0 && CPU_COUNT(&set) < n)
+        n = CPU_COUNT(&set);
     return n < 1 ? 1u : n > 1024 ? 1024u : (unsigned)n;
 }
 
@@ -248,7 +255,7 @@ void gxd_config_usage(FILE *out)
         snprintf(lhs, sizeof lhs, "%s%s%s", o->flag, o->arg ? " " : "", o->arg ? o->arg : "");
         fprintf(out, "  %-26s %s", lhs, o->help);
         if (o->offset == OFF(threads))
-            fprintf(out, " (default: online CPUs, %u here)", d.threads);
+            fprintf(out, " (default: the CPUs this process may use, %u here)", d.threads);
         else if (o->offset == OFF(solver_threads))
             fprintf(out, " (default: --threads)");
         else

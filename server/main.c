@@ -116,9 +116,13 @@ static void drain(const sigset_t *set, gxd_pool *pool, const gxd_config *cfg)
     gxd_log_msg("warn", "drain", msg);
     gxd_pool_cancel(pool);
     deadline = now_s() + cfg->timeout;
+    /* parked batches were answered 503 by the cancel; should a connection
+       never take its reply, stop anyway: docker stop must end */
+    double hard = now_s() + (cfg->timeout ? cfg->timeout : 30) + 5;
     int stop = 0;
-    while (gxd_http_parked() > 0 ||
-           (gxd_http_replying() > 0 && !stop && (cfg->timeout == 0 || now_s() < deadline)))
+    while ((gxd_http_parked() > 0 ||
+            (gxd_http_replying() > 0 && !stop && (cfg->timeout == 0 || now_s() < deadline))) &&
+           now_s() < hard)
         stop |= next_signal(set, 10) > 0;
 }
 

@@ -54,7 +54,7 @@ for flag in --listen --port --threads --solver-threads --batch-queue --max-body 
     check "gaussrxd --help documents $flag" stdout_has "^  $flag"
 done
 for d in "default 127.0.0.1" "default 8080" "default 67108864" "default 100000" "default 30" "default 120" \
-    "default json" "default 1024" "online CPUs" "GAUSSRX_PORT"; do
+    "default json" "default 1024" "CPUs this process may use" "GAUSSRX_PORT"; do
     check "gaussrxd --help states '$d'" stdout_has "$d"
 done
 check "gaussrxd with an unknown flag exits 2" exit_is 2 "$GAUSSRXD" --bogus
