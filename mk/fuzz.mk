@@ -18,6 +18,7 @@
 #                      gaussrxd under valgrind memcheck (no leak, no error), then
 #                      fuzz-replay-san and hostile-san (ASan + LeakSanitizer)
 #   make hostile-san   t_input and t_concurrency against build-san/gaussrxd
+#   make hostile-tsan  t_concurrency and t_signals against a ThreadSanitizer daemon
 #   make soak          wrk on loopback, SOAK_SECONDS (60) at SOAK_CONNECTIONS (256),
 #                      valid and invalid requests mixed; no failed valid request,
 #                      no 5xx, VmRSS at the end within 10 % of that at 10 s
@@ -44,7 +45,7 @@ FUZZ_HDRS    := $(wildcard include/*.h lib/*.h server/*.h) tests/fuzz/check.h
 # The shared fixtures: ../shared beside the repository (as CI lays it out).
 FUZZ_SHARED  ?= $(firstword $(GAUSSRX_SHARED) $(wildcard ../shared))
 
-.PHONY: fuzz fuzz-build fuzz-replay fuzz-replay-san fuzz-seeds hostile hostile-san leak-check soak
+.PHONY: fuzz fuzz-build fuzz-replay fuzz-replay-san fuzz-seeds hostile hostile-san hostile-tsan leak-check soak
 
 $(FUZZ_DIR)/obj/%.o: %.c $(FUZZ_HDRS)
 	@mkdir -p $(dir $@)
@@ -114,6 +115,15 @@ hostile: $(BUILD)/gaussrxd
 LEAK_VALGRIND ?= valgrind -q --leak-check=full --show-leak-kinds=definite,indirect,possible \
   --errors-for-leak-kinds=definite,indirect,possible --error-exitcode=99 \
   --suppressions=tests/hostile/valgrind.supp
+
+# The concurrency and signal tests against a ThreadSanitizer daemon (in
+# build-fuzz/tsan/): a data race is TSan's exit status 66 at SIGTERM.
+TSAN_MAKE = $(MAKE) --no-print-directory BUILD=$(FUZZ_DIR)/tsan OPT="-O1 -g" \
+  EXTRA_CFLAGS="-fsanitize=thread -Wno-error" LDFLAGS="-fsanitize=thread"
+
+hostile-tsan:
+	$(TSAN_MAKE) $(FUZZ_DIR)/tsan/gaussrxd
+	BUILD=$(FUZZ_DIR)/tsan python3 tests/hostile/run.py t_concurrency t_signals
 
 leak-check: $(BUILD)/gaussrxd $(BUILD)/gaussrx
 	@rc=0; echo "== integration suite, gaussrxd under valgrind"; \

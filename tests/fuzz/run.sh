@@ -34,6 +34,8 @@ for h in "$@"; do
     fi
     echo "== $h: fuzz ${FUZZ_SECONDS} s"
     log=$FUZZ_DIR/$h.fuzz.log
+    stamp=$FUZZ_DIR/$h.start
+    touch "$stamp"
     # shellcheck disable=SC2086
     "$bin" -max_total_time="$FUZZ_SECONDS" -timeout=20 -rss_limit_mb=2560 -max_len="$FUZZ_MAX_LEN" \
         -dict=tests/fuzz/json.dict -artifact_prefix="$art/" -print_final_stats=1 $FUZZ_ARGS \
@@ -42,8 +44,8 @@ for h in "$@"; do
     execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
     speed=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)
     cov=$(grep -oE 'cov: [0-9]+ ft: [0-9]+ corp: [0-9]+/[0-9]+[a-zA-Z]*' "$log" | tail -n 1)
-    found=$(find "$art" -type f | wc -l)
-    line="$h: ${execs:-?} executions (${speed:-?}/s) in ${FUZZ_SECONDS} s, $cov, $found artifacts in $art"
+    found=$(find "$art" -type f -newer "$stamp" | wc -l)
+    line="$h: ${execs:-?} executions (${speed:-?}/s) in ${FUZZ_SECONDS} s, $cov, $found new artifacts in $art"
     summary+=("$line")
     if [ "$rc" -ne 0 ]; then
         failed=$((failed + 1)); echo "  FAIL $line (exit $rc; log: $log)"
