@@ -38,11 +38,20 @@ wait_queued() {
 # SIGTERM once the batch is being solved.
 check "the batch is queued" wait_queued
 kill -TERM "$DPID"
-sleep 0.2
 refused() { ! curl -s -o /dev/null --max-time 2 "http://127.0.0.1:$PORT/healthz"; }
+# the daemon closes its listening socket soon after the signal; under valgrind
+# "soon" is slower, so poll for it (up to 5 s) rather than sleep a fixed time
+refused_soon() {
+    local i
+    for i in $(seq 1 50); do
+        refused && return 0
+        sleep 0.1
+    done
+    return 1
+}
 still_running() { kill -0 "$slow" 2> /dev/null; }
 if still_running; then
-    check "while it drains, new connections are refused" refused
+    check "while it drains, new connections are refused" refused_soon
 fi
 wait_daemon                                # (a second signal would cut it short)
 wait "$slow"
