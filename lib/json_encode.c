@@ -85,6 +85,12 @@ static void integer(out *o, long v)
     put(o, t, (size_t)n);
 }
 
+static void boolean(out *o, int v)
+{
+    if (v) PUT(o, "true");
+    else PUT(o, "false");
+}
+
 /* line and column are known only for malformed JSON: null otherwise */
 static void int_or_null(out *o, int v)
 {
@@ -227,8 +233,7 @@ static void friction_report(out *o, const gx_system *sys, const gx_solution *s)
 {
     const gx_friction_report *f = &s->friction;
     PUT(o, "{\"converged\":");
-    if (f->converged) PUT(o, "true");
-    else PUT(o, "false");
+    boolean(o, f->converged);
     PUT(o, ",");
     KSTR(o, "method", gx_friction_method_name(f->method));
     PUT(o, ",");
@@ -252,8 +257,7 @@ static void separation(out *o, const gx_system *sys, const gx_separation *sp)
     PUT(o, ",\"joints_after\":");
     joints(o, sys, sp->joints_after, sp->n_joints_after);
     PUT(o, ",\"friction_after\":{\"converged\":");
-    if (sp->friction_after.converged) PUT(o, "true");
-    else PUT(o, "false");
+    boolean(o, sp->friction_after.converged);
     PUT(o, ",");
     KINT(o, "iterations", sp->friction_after.iterations);
     PUT(o, ",");
@@ -391,15 +395,21 @@ static int finish(out *o, size_t from, int pretty)
     return o->failed ? -1 : 0;
 }
 
+/* A solution or an error object; batch items carry their "index" first. */
+static void open_item(out *o, long index)
+{
+    PUT(o, "{");
+    if (index >= 0) {
+        KINT(o, "index", index);
+        PUT(o, ",");
+    }
+}
+
 int gx_encode_solution(const gx_system *sys, const gx_solution *s, long index, int pretty, gx_buf *b)
 {
     out o = {b, 0};
     size_t from = b->len;
-    PUT(&o, "{");
-    if (index >= 0) {
-        KINT(&o, "index", index);
-        PUT(&o, ",");
-    }
+    open_item(&o, index);
     PUT(&o, "\"status\":\"ok\",\"joints\":");
     joints(&o, sys, s->joints, s->n_joints);
     PUT(&o, ",\"accelerations\":");
@@ -428,11 +438,7 @@ int gx_encode_error(const gx_error *err, long index, int pretty, gx_buf *b)
 {
     out o = {b, 0};
     size_t from = b->len;
-    PUT(&o, "{");
-    if (index >= 0) {
-        KINT(&o, "index", index);
-        PUT(&o, ",");
-    }
+    open_item(&o, index);
     PUT(&o, "\"status\":\"error\",\"error\":{");
     KSTR(&o, "code", gx_code_name(err->code));
     PUT(&o, ",");
