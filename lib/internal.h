@@ -6,8 +6,6 @@
 #include "gaussrx.h"
 #include <stdarg.h>
 
-/* Channels of a friction joint. */
-enum { GX_CH_SLIDE = 0, GX_CH_TURN = 1 };
 
 /* A load as the solver sees it: everything in carrier coordinates. */
 typedef struct gx_load {
@@ -122,7 +120,6 @@ void gx_fail(gx_error *err, gx_code code, const char *pointer, const char *fmt, 
     ;
 
 /* model.c: the description -> the solver's model */
-int gx_model_build(struct gx_system *sys, const gx_system_def *def, gx_error *err);
 void gx_basis_complement(const double *B, int n, double *F, int *nf);
 
 /* validate.c */
