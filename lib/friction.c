@@ -47,6 +47,16 @@ static size_t collect_slipping(const struct gx_system *sys, struct gx_work *w)
     return nf;
 }
 
+/* |R_i| of the slipping joints' own held directions, never friction or holding. */
+static void normals_of(const struct gx_system *sys, const struct gx_work *w, size_t nf, double *u)
+{
+    for (size_t k = 0; k < nf; k++) {
+        double R[3], M[3];
+        gx_reaction_split(sys, &w->lay, w->fidx[k], w->x, R, M, NULL, NULL);
+        u[k] = v3_norm(R);
+    }
+}
+
 /* Solve at the friction of normals u (over the slipping joints), record the
    iteration, and return g(u) in g. */
 static void evaluate(const struct gx_system *sys, struct gx_work *w, size_t nf, const double *u, double *g)
@@ -55,11 +65,7 @@ static void evaluate(const struct gx_system *sys, struct gx_work *w, size_t nf, 
     for (size_t k = 0; k < nf; k++) w->N[w->fidx[k]] = u[k];
     gx_friction_forces(sys, w, w->N);
     gx_solve_at_friction(sys, w);
-    for (size_t k = 0; k < nf; k++) {
-        double R[3], M[3];
-        gx_reaction_split(sys, &w->lay, w->fidx[k], w->x, R, M, NULL, NULL);
-        g[k] = v3_norm(R);
-    }
+    normals_of(sys, w, nf, g);
 }
 
 /* Bookkeeping shared by both methods after the solve of iteration k. */
@@ -91,15 +97,6 @@ static void iteration_zero(const struct gx_system *sys, struct gx_work *w)
     gx_stack_xs(sys, w, w->xs_prev);
     w->n_iter = 0;
     gx_record_iteration(sys, w, 0, 0, 0.0);
-}
-
-static void normals_of(const struct gx_system *sys, const struct gx_work *w, size_t nf, double *u)
-{
-    for (size_t k = 0; k < nf; k++) {
-        double R[3], M[3];
-        gx_reaction_split(sys, &w->lay, w->fidx[k], w->x, R, M, NULL, NULL);
-        u[k] = v3_norm(R);
-    }
 }
 
 static run run_plain(const struct gx_system *sys, struct gx_work *w, size_t nf, int stop_on_divergence)

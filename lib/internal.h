@@ -159,7 +159,6 @@ int gx_solve_config(const struct gx_system *sys, struct gx_work *w, const unsign
                     gx_config_result *cr, gx_error *err);
 int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w);
 void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const double *N);
-void gx_normals(const struct gx_system *sys, const struct gx_work *w, double *N);
 void gx_stack_xs(const struct gx_system *sys, const struct gx_work *w, double *xs);
 double gx_min_delta_z(const struct gx_system *sys, struct gx_work *w, double *by_body);
 double gx_delta_z_of(const struct gx_system *sys, const double *dq, double *by_body);

@@ -11,17 +11,6 @@
 #define ZERO_IMPENDING 1e-12    /* m/s², rad/s² */
 #define MAX_ROUNDS 20
 
-/* |R_i| of the joint's own held directions, never friction or holding. */
-void gx_normals(const struct gx_system *sys, const struct gx_work *w, double *N)
-{
-    for (size_t i = 0; i < sys->n; i++) {
-        double R[3], M[3];
-        if (!w->lay.held[i]) { N[i] = 0; continue; }
-        gx_reaction_split(sys, &w->lay, i, w->x, R, M, NULL, NULL);
-        N[i] = v3_norm(R);
-    }
-}
-
 /* Sliding F_f = −μ N û and turning M_f = −μ r_f N ŵ, for the channels that slip. */
 void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const double *N)
 {
