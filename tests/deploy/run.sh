@@ -299,8 +299,13 @@ KILL_T=$(json_field "$T/kill.json" kill_t)
 KILL_SENT=$(json_field "$T/kill.json" sent)
 KILL_FAILED=$(json_field "$T/kill.json" failed)
 KILL_MAX_MS=$(json_field "$T/kill.json" max_ms_after_kill)
-"${TOOL[@]}" accesslog "$ACCESS" --since "${KILL_T:-0}" > "$T/kill.access"
-RETRIED=$(awk '$1 == "retried" { print $2 }' "$T/kill.access")
+# nginx may not have written the last lines yet: read the log again before concluding
+for _ in 1 2 3 4 5; do
+    "${TOOL[@]}" accesslog "$ACCESS" --since "${KILL_T:-0}" > "$T/kill.access"
+    RETRIED=$(awk '$1 == "retried" { print $2 }' "$T/kill.access")
+    [ "${RETRIED:-0}" -gt 0 ] && break
+    sleep 0.2
+done
 RECOVER_S=$(awk '$1 == "recover_s" { print $2 }' "$T/kill.access")
 echo "       after the kill: nginx retried $RETRIED requests on another replica, the last" \
      "${RECOVER_S}s after the kill; slowest answer then ${KILL_MAX_MS} ms"
