@@ -3,7 +3,7 @@ PREFIX  ?= /usr/local
 CC      ?= cc
 STD     := -std=c11 -D_POSIX_C_SOURCE=200809L
 WARN    := -Wall -Wextra -Wpedantic -Werror -Wshadow -Wwrite-strings -Wundef
-OPT     ?= -O2 -g
+OPT     ?= -O3 -g
 CFLAGS  ?=
 BUILD   ?= build
 ALL_CFLAGS = $(STD) $(WARN) $(OPT) -fPIC -Iinclude -Ilib $(CFLAGS) $(EXTRA_CFLAGS)

@@ -3,7 +3,7 @@
    and the dense A = J M⁻¹ Jᵀ — without ever storing J itself: a row is its
    direction e, and the rest follows from the joint's geometry. */
 #include "internal.h"
-#include "vec3.h"
+#include "pole.h"
 
 #include <string.h>
 
@@ -19,6 +19,13 @@ int gx_layout_build(gx_layout *L, const struct gx_system *sys, const unsigned ch
         L->off[i] = r;
         if (!L->held[i]) { L->ntr[i] = L->nro[i] = 0; continue; }
         int nt = 0, nr = 0;
+        if (ld->dual) {
+            int a = 0, c = 0;
+            for (int k = 0; k < ld->nv; k++) v3_set(L->ed[r + a++], ld->Dv + 3 * k);
+            for (int k = 0; L->stick_v[i] && k < ld->nfv; k++) v3_set(L->ed[r + a++], ld->Fv + 3 * k);
+            for (int k = 0; k < ld->nw; k++) v3_set(L->ed[r + a + c++], ld->Dw + 3 * k);
+            for (int k = 0; L->stick_w[i] && k < ld->nfw; k++) v3_set(L->ed[r + a + c++], ld->Fw + 3 * k);
+        }
         for (int k = 0; k < ld->nv; k++) v3_set(L->e[r + nt++], ld->Bv + 3 * k);
         for (int k = 0; L->stick_v[i] && k < ld->nfv; k++) v3_set(L->e[r + nt++], ld->Fv + 3 * k);
         for (int k = 0; k < ld->nw; k++) v3_set(L->e[r + nt + nr++], ld->Bw + 3 * k);
@@ -52,35 +59,61 @@ void gx_reaction_split(const struct gx_system *sys, const gx_layout *L, size_t i
     }
 }
 
-/* q̈ = [a] + M⁻¹ (Jᵀx + friction): every pole force P (rows and friction)
-   acts on the load at its pole and, opposite, on the carrier at its pole. */
-void gx_apply_pole_forces(const struct gx_system *sys, const gx_layout *L, const double *x, const double *Pf,
-                          const double *Qf, int with_free, double *q)
+/* q̈ = a + 𝓜⁻¹ (Jᵀx + friction), and every joint's R, M (xs): each pole
+   wrench (rows and friction) acts on the load at its pole and, opposite, on
+   the carrier at its pole. */
+void gx_apply(const struct gx_system *sys, const gx_layout *L, const double *x, const double *Pf, const double *Qf,
+              double *q, double *xs)
 {
-    double F0[3] = {0, 0, 0}, M0[3] = {0, 0, 0};
+    double f0[6] = {0, 0, 0, 0, 0, 0};
     for (size_t i = 0; i < sys->n; i++) {
-        const gx_load *ld = &sys->loads[i];
-        double P[3] = {0, 0, 0}, Q[3] = {0, 0, 0}, t[3];
-        if (x && lay_rows(L, i)) {
-            size_t r = L->off[i];
-            for (int k = 0; k < L->ntr[i]; k++, r++) v3_axpy(P, x[r], L->e[r]);
-            for (int k = 0; k < L->nro[i]; k++, r++) v3_axpy(Q, x[r], L->e[r]);
-        }
-        if (Pf) { v3_add(P, P, Pf + 3 * i); v3_add(Q, Q, Qf + 3 * i); }
-        double *qi = q + 6 * (i + 1);
-        v3_cross(t, ld->rho, P);
-        v3_add(t, t, Q);
-        m3_mul_v(qi + 3, ld->invI, t);
-        v3_scale(qi, ld->inv_m, P);
-        if (with_free) { v3_add(qi, qi, ld->a_lin); v3_add(qi + 3, qi + 3, ld->a_ang); }
-        v3_sub(F0, F0, P);
-        v3_cross(t, ld->r0, P);
-        v3_sub(M0, M0, t);
-        v3_sub(M0, M0, Q);
+        double W[6];
+        gx_wrench(sys, L, i, x, W, xs + 6 * i);
+        if (Pf) { v3_add(W, W, Pf + 3 * i); v3_add(W + 3, W + 3, Qf + 3 * i); }
+        gx_push(&sys->loads[i], W, q + 6 * (i + 1), f0);
     }
-    v3_scale(q, sys->inv_m0, F0);
-    m3_mul_v(q + 3, sys->invI0, M0);
-    if (with_free) { v3_add(q, q, sys->a0_lin); v3_add(q + 3, q + 3, sys->a0_ang); }
+    gx_carrier_acc(sys, f0, q);
+}
+
+/* b = −(J a_f + c), a0 the carrier's free acceleration with friction on it. */
+void gx_rhs_rows(const struct gx_system *sys, const gx_layout *L, const double *a0, const double *Pf,
+                 const double *Qf, double *b)
+{
+    for (size_t i = 0; i < sys->n; i++) {
+        int n = lay_rows(L, i);
+        if (!n) continue;
+        double xi[6], *bi = b + L->off[i];
+        gx_xi(&sys->loads[i], a0, Pf ? Pf + 3 * i : NULL, Qf ? Qf + 3 * i : NULL, xi);
+        gx_rows_dot((const double (*)[3])L->e[L->off[i]], L->ntr[i], n, xi, bi);
+        for (int k = 0; k < n; k++) bi[k] = -bi[k];
+    }
+}
+
+/* r = b − Ax = −(J q̈ + c) at q̈ from x, and the sums the diagnostics and the
+   refinement test need, in one sweep. */
+void gx_residual(const struct gx_system *sys, const gx_layout *L, const double *q, const double *x,
+                 const double *b, double *r, gx_resid *st)
+{
+    gx_resid z = {0, 0, 0, 0, 0, 0};
+    for (size_t i = 0; i < sys->n; i++) {
+        int n = lay_rows(L, i);
+        if (!n) continue;
+        double rel[6];
+        gx_rel_acc(sys, i, q, 1, rel, rel + 3);
+        size_t o = L->off[i];
+        gx_rows_dot((const double (*)[3])L->e[o], L->ntr[i], n, rel, r + o);
+        for (int k = 0; k < n; k++) {
+            double v = r[o + k], xk = x[o + k], bk = b[o + k];
+            r[o + k] = -v;
+            z.bx += bk * xk;
+            z.rx += v * xk;
+            z.rr += v * v;
+            z.bb += bk * bk;
+            z.xx += xk * xk;
+            if (fabs(v) > z.viol) z.viol = fabs(v);
+        }
+    }
+    *st = z;
 }
 
 /* Relative acceleration of joint i seen from the carrier (all six directions):
@@ -97,19 +130,6 @@ void gx_rel_acc(const struct gx_system *sys, size_t i, const double *q, int with
     v3_sub(lin, lin, t);
     v3_sub(ang, qi + 3, q + 3);
     if (with_c) { v3_add(lin, lin, ld->cv); v3_add(ang, ang, ld->cw); }
-}
-
-/* out = J q̈ [+ c], row by row. */
-void gx_rows_of(const struct gx_system *sys, const gx_layout *L, const double *q, int with_c, double *out)
-{
-    for (size_t i = 0; i < sys->n; i++) {
-        if (!lay_rows(L, i)) continue;
-        double lin[3], ang[3];
-        gx_rel_acc(sys, i, q, with_c, lin, ang);
-        size_t r = L->off[i];
-        for (int k = 0; k < L->ntr[i]; k++, r++) out[r] = v3_dot(L->e[r], lin);
-        for (int k = 0; k < L->nro[i]; k++, r++) out[r] = v3_dot(L->e[r], ang);
-    }
 }
 
 /* The 6-wide rows of load i on the load (g) and on the carrier (h):

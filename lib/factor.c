@@ -1,17 +1,25 @@
 /* Stage 3: factor A once per set of held rows, then solve by substitution.
  *
  * structured (physics.md §3): A = D + H 𝓜_0⁻¹ Hᵀ, D block diagonal with one
- *   block D_i = G_i 𝓜_i⁻¹ G_iᵀ (≤ 6×6) per load. By Woodbury,
- *     A⁻¹ = D⁻¹ − D⁻¹ H K⁻¹ Hᵀ D⁻¹,   K = 𝓜_0 + Σ H_iᵀ D_i⁻¹ H_i,
- *   K being the carrier's 6×6 effective inertia (the loads seen through their
- *   joints). Factors: Cholesky of every D_i and of K; a solve is O(L):
- *     y = D⁻¹b,  z = K⁻¹ Hᵀy (= q̈_0 − a_0),  x = y − D⁻¹ H z.
- *   The blocks are at most 6×6, where a LAPACK call costs more than the
- *   arithmetic, so these small Cholesky kernels are written out here.
+ *   block D_i = S_i Ω_i S_iᵀ (≤ 6×6) per load, Ω_i the load's inverse mass
+ *   seen at its pole and S_i the joint's held directions. By Woodbury,
+ *     A⁻¹ = D⁻¹ − D⁻¹ H K⁻¹ Hᵀ D⁻¹,   K = 𝓜_0 + Σ Ψ_iᵀ P_i Ψ_i,
+ *   with P_i = S_iᵀ D_i⁻¹ S_i. P_i is never found by inverting D_i: for the
+ *   spatial inertia 𝓜_p of the load at its pole and the joint's free
+ *   directions F_i (the complement of S_i),
+ *     S_iᵀ (S_i 𝓜_p⁻¹ S_iᵀ)⁻¹ S_i = 𝓜_p − 𝓜_p F_iᵀ (F_i 𝓜_p F_iᵀ)⁻¹ F_i 𝓜_p,
+ *   the load's inertia as the carrier feels it through the joint (the
+ *   articulated inertia of Featherstone's method): nothing to factor for a
+ *   fixed joint, a 1×1 for a hinge, at most 3×3. K is the carrier's 6×6
+ *   effective inertia. A solve of A x = b is two O(L) passes:
+ *     t = −Σ Ψ_iᵀ P_i β_i  (β_i = S_iᵀ b_i),  K u = t,  x_i = S_i P_i (β_i + Ψ_i u),
+ *   u being q̈_0 minus the carrier's free acceleration.
+ *   These blocks are at most 6×6, where a LAPACK call costs more than the
+ *   arithmetic, so the small kernels are written out here.
  * dense: A formed, LAPACK dpotrf/dpotrs, dpocon for the estimate.
  */
 #include "internal.h"
-#include "vec3.h"
+#include "pole.h"
 
 #include <float.h>
 
@@ -24,17 +32,15 @@
 
 /* In-place lower Cholesky of an n×n block with leading dimension ld; the
    diagonal keeps the reciprocal pivots 1/l_jj, so substitutions multiply.
-   Returns the row of the first bad pivot + 1, or 0; *minp gets the smallest pivot. */
-static int chol_small(double *a, int n, int ld, double *minp)
+   Returns the row of the first bad pivot + 1, or 0. */
+static int chol_small(double *a, int n, int ld)
 {
     for (int j = 0; j < n; j++) {
         double *aj = a + j * ld;
         double d = aj[j];
         for (int k = 0; k < j; k++) d -= aj[k] * aj[k];
         if (!(d > 0.0) || !isfinite(d)) return j + 1;
-        d = sqrt(d);
-        if (d < *minp) *minp = d;
-        double r = 1.0 / d;
+        double r = 1.0 / sqrt(d);
         aj[j] = r;
         for (int i = j + 1; i < n; i++) {
             double *ai = a + i * ld;
@@ -65,37 +71,93 @@ static inline void bwd_small(const double *l, int n, int ld, double *x)
     }
 }
 
-/* Z ← L⁻¹ Z for an n×6 block Z, row by row. */
-static inline void fwd_rows6(const double *l, int n, double (*z)[6])
+static inline void mv6(const double (*M)[6], const double *v, double *out)
 {
-    for (int i = 0; i < n; i++) {
-        const double *li = l + 6 * i;
-        for (int k = 0; k < i; k++) {
-            double c = li[k];
-            for (int m = 0; m < 6; m++) z[i][m] -= c * z[k][m];
+    for (int i = 0; i < 6; i++)
+        out[i] = M[i][0] * v[0] + M[i][1] * v[1] + M[i][2] * v[2] + M[i][3] * v[3] + M[i][4] * v[4] +
+                 M[i][5] * v[5];
+}
+
+static inline const double (*P_of(const gx_factor *F, size_t i))[6]
+{
+    return (const double (*)[6])(F->P + 36 * i);
+}
+
+/* 𝓜_p → P = 𝓜_p − U G⁻¹ Uᵀ, U = 𝓜_p Fᵀ, G = F 𝓜_p Fᵀ over the free
+   directions (the sliding ones unless they stick, the turning ones likewise).
+   Returns the free direction of the first bad pivot + 1, or 0. */
+static int articulate(const gx_load *ld, int nt, int nr, double (*M)[6])
+{
+    int k = nt + nr;
+    if (!k) return 0;
+    double U[6][6], G[6][6], V[6][6];   /* V: the rows of (U L⁻ᵀ)ᵀ */
+    const double *d[6];
+    for (int j = 0; j < nt; j++) {
+        d[j] = ld->Fv + 3 * j;
+        for (int c = 0; c < 6; c++) U[j][c] = M[c][0] * d[j][0] + M[c][1] * d[j][1] + M[c][2] * d[j][2];
+    }
+    for (int j = nt; j < k; j++) {
+        d[j] = ld->Fw + 3 * (j - nt);
+        for (int c = 0; c < 6; c++) U[j][c] = M[c][3] * d[j][0] + M[c][4] * d[j][1] + M[c][5] * d[j][2];
+    }
+    for (int a = 0; a < k; a++)
+        for (int b = 0; b <= a; b++) G[a][b] = v3_dot(d[a], U[b] + (a < nt ? 0 : 3));
+    int bad = chol_small(&G[0][0], k, 6);
+    if (bad) return bad;
+    /* V = U L⁻ᵀ column by column (row j of V here), then P = 𝓜_p − Σ_j v_j v_jᵀ */
+    for (int j = 0; j < k; j++) {
+        for (int c = 0; c < 6; c++) {
+            double s = U[j][c];
+            for (int l = 0; l < j; l++) s -= G[j][l] * V[l][c];
+            V[j][c] = s * G[j][j];
         }
-        for (int m = 0; m < 6; m++) z[i][m] *= li[i];
+        const double *v = V[j];
+        for (int a = 0; a < 6; a++)
+            for (int b = 0; b < 6; b++) M[a][b] -= v[a] * v[b];
+    }
+    return 0;
+}
+
+/* K += Ψᵀ P Ψ; Ψ = [[E, Y], [0, E]] with Y = −[r0×]: P Ψ changes P's last
+   three columns, Ψᵀ(PΨ) then its last three rows. */
+static inline void add_shifted(double *K, const double (*P)[6], const double *r)
+{
+    double Z[6][6];
+    for (int i = 0; i < 6; i++) {
+        Z[i][0] = P[i][0];
+        Z[i][1] = P[i][1];
+        Z[i][2] = P[i][2];
+        Z[i][3] = P[i][3] - r[2] * P[i][1] + r[1] * P[i][2];
+        Z[i][4] = P[i][4] + r[2] * P[i][0] - r[0] * P[i][2];
+        Z[i][5] = P[i][5] - r[1] * P[i][0] + r[0] * P[i][1];
+    }
+    for (int c = 0; c < 6; c++) {
+        K[c] += Z[0][c];
+        K[6 + c] += Z[1][c];
+        K[12 + c] += Z[2][c];
+        K[18 + c] += Z[3][c] - r[2] * Z[1][c] + r[1] * Z[2][c];
+        K[24 + c] += Z[4][c] + r[2] * Z[0][c] - r[0] * Z[2][c];
+        K[30 + c] += Z[5][c] - r[1] * Z[0][c] + r[0] * Z[1][c];
     }
 }
 
-/* trace(D⁻¹) = ‖L⁻¹‖_F² from the Cholesky factor: it bounds ‖D⁻¹‖₂. */
-static double inv_trace(const double *l, int n)
+/* A bound of ‖D_i‖₁ (D_i = S_i Ω_i S_iᵀ, n rows): √n ‖D_i‖₂ ≤ √n trace Ω_i, with
+   trace Ω_i = 3/m + (1 + |ρ|²) trace I⁻¹ − ρᵀI⁻¹ρ from the load alone; and the
+   column sums s of |H_i|, h = −(e, r0×e) or −(0, e). */
+static inline double block_norms(const gx_load *ld, const double (*e)[3], int nt, int n, double *s)
 {
-    /* column c of L⁻¹ starts at row c: substitute only below it */
-    double t = 0;
-    for (int c = 0; c < n; c++) {
-        double z[6];
-        z[c] = l[6 * c + c];
-        t += z[c] * z[c];
-        for (int i = c + 1; i < n; i++) {
-            const double *li = l + 6 * i;
-            double s = 0;
-            for (int k = c; k < i; k++) s -= li[k] * z[k];
-            z[i] = s * li[i];
-            t += z[i] * z[i];
-        }
+    double t[3], u[3];
+    for (int k = 0; k < nt; k++) {
+        v3_cross(t, ld->r0, e[k]);
+        for (int c = 0; c < 3; c++) { s[c] += fabs(e[k][c]); s[3 + c] += fabs(t[c]); }
     }
-    return t;
+    for (int k = nt; k < n; k++)
+        for (int c = 0; c < 3; c++) s[3 + c] += fabs(e[k][c]);
+    const double *iI = ld->invI;
+    m3_mul_v(u, iI, ld->rho);
+    double tr = iI[0] + iI[4] + iI[8];
+    double om = 3.0 * ld->inv_m + (1.0 + v3_dot(ld->rho, ld->rho)) * tr - v3_dot(ld->rho, u);
+    return sqrt((double)n) * om;
 }
 
 static int grow(double **p, size_t *cap, size_t need)
@@ -108,123 +170,167 @@ static int grow(double **p, size_t *cap, size_t need)
     return 0;
 }
 
-static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx_layout *L, gx_error *err)
+/* The right-hand side of load i from ξ_i: its rows b_i = −S_i ξ_i, P_i β_i = −P_i ξ_i,
+   and its share −Ψᵀ P_i β_i of t. */
+static inline void rhs_load(const double (*P)[6], const gx_load *ld, const double (*e)[3], int nt, int n,
+                            const double *xi, double *b, double *pb, double *t)
 {
-    if (grow(&F->Ld, &F->cap_Ld, 36 * (sys->n ? sys->n : 1))) {
+    double c[6];
+    gx_rows_dot(e, nt, n, xi, b);
+    for (int k = 0; k < n; k++) b[k] = -b[k];
+    mv6(P, xi, pb);
+    for (int k = 0; k < 6; k++) pb[k] = -pb[k];
+    gx_psit(ld->r0, pb, c);
+    for (int k = 0; k < 6; k++) t[k] -= c[k];
+}
+
+/* One sweep: P_i, K, the bounds of the condition estimate and, when b is
+   given, the right-hand side without friction (the first solve of a layout). */
+static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *b,
+                             gx_error *err)
+{
+    size_t cap = sys->n ? sys->n : 1;
+    if (grow(&F->P, &F->cap_P, 36 * cap) || grow(&F->pb, &F->cap_pb, 6 * cap) ||
+        grow(&F->pg, &F->cap_pg, 6 * cap)) {
         gx_fail(err, GX_INTERNAL, "", "out of memory");
         return -1;
     }
     /* ‖A‖₁ ≤ max_j Σ_k |D_jk| + s·m: row j of H𝓜₀⁻¹Hᵀ sums to at most s·|𝓜₀⁻¹h_j|,
-       s = Σ_k |h_k| and m the elementwise max of |𝓜₀⁻¹h_j|, both from this one pass */
-    double s[6] = {0, 0, 0, 0, 0, 0}, mw[6] = {0, 0, 0, 0, 0, 0};
+       s = Σ_k |h_k| from this pass and m bounding |𝓜₀⁻¹h_j| elementwise: |h_j| ≤ 1
+       in its linear part and ≤ max(1, |r0|) in its angular part */
+    double s[6] = {0, 0, 0, 0, 0, 0}, r0max = 1.0;
     memset(F->K, 0, sizeof F->K);
+    memset(F->t, 0, sizeof F->t);
     for (int k = 0; k < 3; k++) F->K[7 * k] = sys->m0;
     for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++) F->K[6 * (3 + a) + 3 + b] = sys->I0[3 * a + b];
-    double anorm = 0.0, minp = INFINITY, dinv = 0.0;
-    double g[6][6], h[6][6], z[6][6];
+        for (int c = 0; c < 3; c++) F->K[6 * (3 + a) + 3 + c] = sys->I0[3 * a + c];
+    double anorm = 0.0, dinv = 0.0;
     for (size_t i = 0; i < sys->n; i++) {
         int n = lay_rows(L, i);
         if (!n) continue;
         const gx_load *ld = &sys->loads[i];
-        double *D = F->Ld + 36 * i;
-        gx_load_rows(sys, L, i, g, h);
-        /* D = G 𝓜_i⁻¹ Gᵀ: the angular parts p_a of the rows times I⁻¹ once per row,
-           the linear parts (translation rows only) scaled by 1/m */
-        double ip[6][3];
+        const double (*e)[3] = (const double (*)[3])L->e[L->off[i]];
         int nt = L->ntr[i];
-        for (int a = 0; a < n; a++) m3_mul_v(ip[a], ld->invI, g[a] + 3);
-        for (int a = 0; a < n; a++)
-            for (int b = 0; b <= a; b++) {
-                double v = v3_dot(g[a] + 3, ip[b]);
-                if (a < nt) v += ld->inv_m * v3_dot(g[a], g[b]);
-                D[6 * a + b] = D[6 * b + a] = v;
-            }
-        for (int a = 0; a < n; a++) {
-            double row = 0.0, wh[6];
-            for (int b = 0; b < n; b++) row += fabs(D[6 * a + b]);
-            if (row > anorm) anorm = row;
-            v3_scale(wh, sys->inv_m0, h[a]);
-            m3_mul_v(wh + 3, sys->invI0, h[a] + 3);
-            for (int k = 0; k < 6; k++) {
-                s[k] += fabs(h[a][k]);
-                if (fabs(wh[k]) > mw[k]) mw[k] = fabs(wh[k]);
-            }
-        }
-        int bad = chol_small(D, n, 6, &minp);
-        if (!bad) {
-            double tr = inv_trace(D, n);
-            if (tr > dinv) dinv = tr;
-        }
+        double M[6][6];
+        gx_pole_inertia(ld, M);
+        int bad = articulate(ld, L->stick_v[i] ? 0 : ld->nfv, L->stick_w[i] ? 0 : ld->nfw, M);
         if (bad) {
             char p[64];
             snprintf(p, sizeof p, "/loads/%zu/joint", i);
             gx_fail(err, GX_ILL_CONDITIONED, p,
-                    "the joint block of load %zu cannot be factored in double precision (pivot %d)", i, bad);
+                    "the joint block of load %zu cannot be factored in double precision (free direction %d)", i,
+                    bad);
             return -1;
         }
-        /* K += (L_i⁻¹ H_i)ᵀ (L_i⁻¹ H_i), lower triangle (mirrored once at the end) */
-        memcpy(z, h, (size_t)n * sizeof z[0]);
-        fwd_rows6(D, n, z);
-        for (int a = 0; a < n; a++)
-            for (int p = 0; p < 6; p++) {
-                double zp = z[a][p];
-                for (int q = 0; q <= p; q++) F->K[6 * p + q] += zp * z[a][q];
-            }
+        double tr = M[0][0] + M[1][1] + M[2][2] + M[3][3] + M[4][4] + M[5][5];
+        if (tr > dinv) dinv = tr;
+        double row = block_norms(ld, e, nt, n, s);
+        anorm = row > anorm ? row : anorm;
+        double rr = v3_dot(ld->r0, ld->r0);
+        r0max = rr > r0max ? rr : r0max;
+        add_shifted(F->K, (const double (*)[6])M, ld->r0);
+        memcpy(F->P + 36 * i, M, sizeof M);
+        if (b) {
+            double xi[6];
+            gx_xi(ld, sys->a0, NULL, NULL, xi);
+            rhs_load((const double (*)[6])M, ld, e, nt, n, xi, b + L->off[i], F->pb + 6 * i, F->t);
+        }
     }
-    for (int p = 0; p < 6; p++)
-        for (int q = 0; q < p; q++) F->K[6 * q + p] = F->K[6 * p + q];
     memcpy(F->LK, F->K, sizeof F->K);
-    if (chol_small(F->LK, 6, 6, &minp)) {
+    if (chol_small(F->LK, 6, 6)) {
         gx_fail(err, GX_ILL_CONDITIONED, "", "the carrier's effective inertia cannot be factored in double precision");
         return -1;
     }
-    for (int k = 0; k < 6; k++) anorm += s[k] * mw[k];
+    r0max = sqrt(r0max);
+    for (int k = 0; k < 3; k++) {
+        anorm += s[k] * sys->inv_m0;
+        anorm += s[3 + k] * r0max * v3_norm(sys->invI0 + 3 * k);
+    }
     F->anorm = anorm;
     F->dinv_bound = dinv;
-    F->min_pivot = minp;
+    /* A ⪰ D, so every Cholesky pivot of A is at least √λ_min(D) ≥ 1/√max trace(D_i⁻¹) */
+    F->min_pivot = dinv > 0 ? 1.0 / sqrt(dinv) : 0.0;
     return 0;
 }
 
-static void solve_structured(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x)
+/* The right-hand side at friction (P, Q) on the loads, a0 the carrier's free
+   acceleration with the friction on it: b, and P_i β_i and t for the back pass. */
+void gx_structured_rhs(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *a0,
+                       const double *Pf, const double *Qf, double *b)
+{
+    memset(F->t, 0, sizeof F->t);
+    for (size_t i = 0; i < sys->n; i++) {
+        int n = lay_rows(L, i);
+        if (!n) continue;
+        const gx_load *ld = &sys->loads[i];
+        double xi[6];
+        gx_xi(ld, a0, Pf ? Pf + 3 * i : NULL, Qf ? Qf + 3 * i : NULL, xi);
+        rhs_load(P_of(F, i), ld, (const double (*)[3])L->e[L->off[i]], L->ntr[i], n, xi,
+                 b + L->off[i], F->pb + 6 * i, F->t);
+    }
+}
+
+/* The rows x is read against: D_i⁻¹ = Ẽ_i P_i Ẽ_iᵀ with Ẽ_i = (S_i S_iᵀ)⁻¹ S_i,
+   which is S_i itself unless a custom joint's directions are not orthonormal. */
+static inline const double (*dual_rows(const struct gx_system *sys, const gx_layout *L, size_t i))[3]
+{
+    return (const double (*)[3])(sys->loads[i].dual ? L->ed[L->off[i]] : L->e[L->off[i]]);
+}
+
+static void carrier_solve(const gx_factor *F, double *u)
+{
+    fwd_small(F->LK, 6, 6, u);
+    bwd_small(F->LK, 6, 6, u);
+}
+
+/* The back pass of the current right-hand side, and what follows from x in
+   the same sweep: every joint's R, M (xs) and the accelerations q̈. */
+void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
+                        const double *Qf, double *x, double *q, double *xs)
+{
+    double u[6], f0[6] = {0, 0, 0, 0, 0, 0};
+    memcpy(u, F->t, sizeof u);
+    carrier_solve(F, u);
+    for (size_t i = 0; i < sys->n; i++) {
+        const gx_load *ld = &sys->loads[i];
+        int n = lay_rows(L, i);
+        double W[6], *qi = q + 6 * (i + 1);
+        if (n) {
+            double pu[6], Pu[6];
+            gx_psi(ld->r0, u, pu);
+            mv6(P_of(F, i), pu, Pu);
+            for (int k = 0; k < 6; k++) W[k] = F->pb[6 * i + k] + Pu[k];
+            gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, W, x + L->off[i]);
+        }
+        gx_wrench(sys, L, i, x, W, xs + 6 * i);
+        if (Pf) { v3_add(W, W, Pf + 3 * i); v3_add(W + 3, W + 3, Qf + 3 * i); }
+        gx_push(ld, W, qi, f0);
+    }
+    gx_carrier_acc(sys, f0, q);
+}
+
+/* x ← A⁻¹ x for any right-hand side in x (refinement, condition estimate). */
+static void solve_structured(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x)
 {
     double t[6] = {0, 0, 0, 0, 0, 0};
     for (size_t i = 0; i < sys->n; i++) {
         int n = lay_rows(L, i);
         if (!n) continue;
-        const double *Li = F->Ld + 36 * i;
-        double *xi = x + L->off[i];
-        fwd_small(Li, n, 6, xi);
-        bwd_small(Li, n, 6, xi);
-        /* t += H_iᵀ y_i */
-        double st[3] = {0, 0, 0}, sr[3] = {0, 0, 0}, c[3];
-        size_t r = L->off[i];
-        int k = 0;
-        for (; k < L->ntr[i]; k++) v3_axpy(st, xi[k], L->e[r + k]);
-        for (; k < n; k++) v3_axpy(sr, xi[k], L->e[r + k]);
-        v3_sub(t, t, st);
-        v3_cross(c, sys->loads[i].r0, st);
-        v3_sub(t + 3, t + 3, c);
-        v3_sub(t + 3, t + 3, sr);
+        double beta[6], c[6], *pg = F->pg + 6 * i;
+        gx_rows_sum(dual_rows(sys, L, i), L->ntr[i], n, x + L->off[i], beta);
+        mv6(P_of(F, i), beta, pg);
+        gx_psit(sys->loads[i].r0, pg, c);
+        for (int k = 0; k < 6; k++) t[k] -= c[k];
     }
-    fwd_small(F->LK, 6, 6, t);
-    bwd_small(F->LK, 6, 6, t);
+    carrier_solve(F, t);
     for (size_t i = 0; i < sys->n; i++) {
         int n = lay_rows(L, i);
         if (!n) continue;
-        const double *Li = F->Ld + 36 * i;
-        double *xi = x + L->off[i];
-        /* v = H_i z: translation −e·(z_lin + z_ang × r0), rotation −e·z_ang */
-        double u[3], v[6];
-        v3_cross(u, t + 3, sys->loads[i].r0);
-        v3_add(u, u, t);
-        size_t r = L->off[i];
-        int k = 0;
-        for (; k < L->ntr[i]; k++) v[k] = -v3_dot(L->e[r + k], u);
-        for (; k < n; k++) v[k] = -v3_dot(L->e[r + k], t + 3);
-        fwd_small(Li, n, 6, v);
-        bwd_small(Li, n, 6, v);
-        for (k = 0; k < n; k++) xi[k] -= v[k];
+        double pu[6], W[6];
+        gx_psi(sys->loads[i].r0, t, pu);
+        mv6(P_of(F, i), pu, W);
+        for (int k = 0; k < 6; k++) W[k] += F->pg[6 * i + k];
+        gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, W, x + L->off[i]);
     }
 }
 
@@ -258,16 +364,20 @@ static int factor_dense(gx_factor *F, const struct gx_system *sys, const gx_layo
 }
 
 int gx_factor_build(gx_factor *F, const struct gx_system *sys, const gx_layout *L, gx_solver_kind kind,
-                    double *hbuf, gx_error *err)
+                    double *hbuf, double *b, gx_error *err)
 {
     F->kind = kind;
     F->n = L->n_rows;
     F->cond = 0;
-    if (kind == GX_SOLVER_DENSE) return factor_dense(F, sys, L, hbuf, err);
-    return factor_structured(F, sys, L, err);
+    if (kind == GX_SOLVER_DENSE) {
+        if (factor_dense(F, sys, L, hbuf, err)) return -1;
+        if (b) gx_rhs_rows(sys, L, sys->a0, NULL, NULL, b);
+        return 0;
+    }
+    return factor_structured(F, sys, L, b, err);
 }
 
-void gx_factor_solve(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x)
+void gx_factor_solve(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x)
 {
     if (F->n == 0) return;
     if (F->kind == GX_SOLVER_DENSE)
@@ -293,7 +403,7 @@ static size_t argmax_abs(const double *x, size_t n)
 
 /* ‖A⁻¹‖₁ by Hager's method (Higham's variant, A symmetric so A⁻ᵀ = A⁻¹):
    a lower bound, almost always exact, at a few O(L) solves. */
-static double inv_norm1_hager(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x,
+static double inv_norm1_hager(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x,
                               double *y)
 {
     size_t n = L->n_rows;
@@ -340,7 +450,9 @@ double gx_condition_estimate(gx_factor *F, const struct gx_system *sys, const gx
 
 void gx_factor_free(gx_factor *F)
 {
-    free(F->Ld);
+    free(F->P);
+    free(F->pb);
+    free(F->pg);
     free(F->A);
     memset(F, 0, sizeof *F);
 }

@@ -50,11 +50,8 @@ static size_t collect_slipping(const struct gx_system *sys, struct gx_work *w)
 /* |R_i| of the slipping joints' own held directions, never friction or holding. */
 static void normals_of(const struct gx_system *sys, const struct gx_work *w, size_t nf, double *u)
 {
-    for (size_t k = 0; k < nf; k++) {
-        double R[3], M[3];
-        gx_reaction_split(sys, &w->lay, w->fidx[k], w->x, R, M, NULL, NULL);
-        u[k] = v3_norm(R);
-    }
+    (void)sys;
+    for (size_t k = 0; k < nf; k++) u[k] = v3_norm(w->xs + 6 * w->fidx[k]);
 }
 
 /* Solve at the friction of normals u (over the slipping joints), record the
@@ -72,7 +69,6 @@ static void evaluate(const struct gx_system *sys, struct gx_work *w, size_t nf, 
 static int step_done(const struct gx_system *sys, struct gx_work *w, int k, double *steps, run *out)
 {
     size_t m = 6 * sys->n;
-    gx_stack_xs(sys, w, w->xs);
     double rel = rel_change(w->xs, w->xs_prev, m);
     double step = 0;
     for (size_t j = 0; j < m; j++) step += (w->xs[j] - w->xs_prev[j]) * (w->xs[j] - w->xs_prev[j]);
@@ -91,10 +87,9 @@ static int step_done(const struct gx_system *sys, struct gx_work *w, int k, doub
 
 static void iteration_zero(const struct gx_system *sys, struct gx_work *w)
 {
-    memset(w->Pf, 0, 3 * sys->n * sizeof *w->Pf);
-    memset(w->Qf, 0, 3 * sys->n * sizeof *w->Qf);
+    gx_friction_zero(sys, w);
     gx_solve_at_friction(sys, w);
-    gx_stack_xs(sys, w, w->xs_prev);
+    memcpy(w->xs_prev, w->xs, 6 * sys->n * sizeof *w->xs);
     w->n_iter = 0;
     gx_record_iteration(sys, w, 0, 0, 0.0);
 }
@@ -297,7 +292,7 @@ int gx_channels_update(const struct gx_system *sys, struct gx_work *w)
         double lin[3], ang[3], R[3], M[3], Hv[3], Hw[3];
         gx_rel_acc(sys, i, w->q, 1, lin, ang);
         gx_reaction_split(sys, &w->lay, i, w->x, R, M, Hv, Hw);
-        double N = v3_norm(R);
+        double N = v3_norm(w->xs + 6 * i);
         for (int ch = 0; ch < 2; ch++) {
             unsigned char *kind = ch ? &w->kind_w[i] : &w->kind_v[i];
             double *dir = (ch ? w->dir_w : w->dir_v) + 3 * i;

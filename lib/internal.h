@@ -9,9 +9,10 @@
 
 /* A load as the solver sees it: everything in carrier coordinates. */
 typedef struct gx_load {
-    /* hot: read by every pass over the loads (factor, apply, rows) */
-    double inv_m;
+    /* hot: read by every pass over the loads (factor, rhs, back pass, residual) */
+    double inv_m, m;
     double invI[9];             /* inverse inertia, carrier coordinates */
+    double I[9];                /* inertia, carrier coordinates */
     double rho[3];              /* pole from the load's centre of mass */
     double r0[3];               /* pole from the carrier's centre of mass */
     double a_lin[3], a_ang[3];  /* free accelerations, no friction */
@@ -19,16 +20,16 @@ typedef struct gx_load {
     int nv, nw;                 /* held directions (rows of Bv, Bw) */
     int nfv, nfw;               /* orthonormal bases of the free directions */
     int has_friction;
+    int dual;                   /* Bv or Bw not orthonormal: the layout carries dual rows */
     gx_joint_type type;
+    double Fv[9], Fw[9];        /* the free directions: the factor's */
     /* warm: layout, reports, energies */
-    double m;
-    double I[9];                /* inertia, carrier coordinates */
     double C[9];                /* carrier -> load */
     double w[3];                /* absolute angular velocity */
     double vrel[3];             /* relative velocity of the pole */
     double wrel[3];             /* relative angular velocity, C_iᵀω_i − ω_0 */
     double Bv[9], Bw[9];
-    double Fv[9], Fw[9];
+    double Dv[9], Dw[9];        /* dual bases (B Bᵀ)⁻¹ B: d_j · b_k = δ_jk */
     double mu, rf;
     char *name;
 } gx_load;
@@ -38,7 +39,7 @@ struct gx_system {
     gx_load *loads;
     char *carrier_name;
     double m0, inv_m0, I0[9], invI0[9], w0[3];
-    double a0_lin[3], a0_ang[3];
+    double a0[6];               /* free acceleration (linear, angular), no friction */
     gx_options opt;             /* release names resolved into released[] */
     unsigned char *released;    /* per load: 1 when options.release names it */
     size_t n_released;
@@ -54,6 +55,7 @@ typedef struct gx_layout {
     unsigned char *stick_v, *stick_w;
     unsigned char *ntr, *nro;   /* translation rows [Bv | stuck Fv], then rotation rows [Bw | stuck Fw] */
     double (*e)[3];             /* row directions */
+    double (*ed)[3];            /* their dual basis, per joint group; only for loads with ld->dual */
 } gx_layout;
 
 static inline int lay_rows(const gx_layout *L, size_t i) { return L->ntr[i] + L->nro[i]; }
@@ -62,15 +64,23 @@ static inline int lay_rows(const gx_layout *L, size_t i) { return L->ntr[i] + L-
 typedef struct gx_factor {
     gx_solver_kind kind;
     size_t n;                   /* rows */
-    /* structured */
-    double *Ld;                 /* per load 6×6 lower Cholesky factor of D_i */
+    /* structured (factor.c): per load P_i = S_iᵀ D_i⁻¹ S_i, 6×6 row-major */
+    double *P;
+    double *pb;                 /* per load P_i β_i of the current right-hand side (6) */
+    double *pg;                 /* the same for gx_factor_solve's (6) */
+    double t[6];                /* the carrier's right-hand side K v = t of the current b */
     double K[36], LK[36];       /* carrier's effective inertia and its factor */
     /* dense */
     double *A;                  /* n×n, row-major; lower triangle holds the factor */
     double anorm, rcond, min_pivot, cond;
-    double dinv_bound;          /* structured: max_i trace(D_i⁻¹) */
-    size_t cap_Ld, cap_A;
+    double dinv_bound;          /* structured: max_i trace(D_i⁻¹) = max_i trace(P_i) */
+    size_t cap_P, cap_pb, cap_pg, cap_A;
 } gx_factor;
+
+/* What the last residual pass saw: r = b − Ax = −(J q̈ + c), with b and x. */
+typedef struct gx_resid {
+    double bx, rx, rr, bb, xx, viol;
+} gx_resid;
 
 /* Channel kinds of a friction joint during a round. */
 enum {
@@ -89,15 +99,20 @@ struct gx_work {
     gx_layout lay;
     gx_factor fac;
     unsigned char *held;
-    double *x, *b, *r, *tmp, *tmp2;     /* 6 n */
-    double *hbuf;               /* dense only: 72 n */
+    double *x, *b, *r, *tmp, *tmp2;     /* rows */
+    double *hbuf;               /* dense only: 12 rows */
     size_t cap_hbuf;
-    double *q, *af, *dq, *q_before;     /* 6 (n+1) */
+    double *q, *q_before;       /* 6 (n+1) */
+    double *xs;                 /* R, M of every joint at x (0 when not held), 6 n */
+    gx_resid res;               /* of x */
+    double a0f[6];              /* the carrier's free acceleration, friction on it included */
+    int fric_zero;              /* Pf, Qf are all zero (a0f = a0) */
+    int rhs_ready;              /* the factor pass left b (and P β, t) of zero friction */
     double *Pf, *Qf;            /* friction force / couple on each load at its pole, 3 n */
     double *dir_v, *dir_w;      /* channel directions, 3 n */
     unsigned char *kind_v, *kind_w;
     double *N;                  /* |R_i| of the last solve, n */
-    double *xs, *xs_prev;       /* stacked R, M per load, 6 n */
+    double *xs_prev;            /* xs of the previous iteration, 6 n */
     double *aa;                 /* Anderson: vectors and differences over the friction joints */
     size_t *fidx;               /* the loads whose channels slip this round */
     size_t cap_aa, cap_fidx;
@@ -130,10 +145,13 @@ int gx_sym_eig3(const double *A, double *ev);   /* eigenvalues ascending */
 /* assemble.c */
 int gx_layout_build(gx_layout *L, const struct gx_system *sys, const unsigned char *held,
                     const unsigned char *stick_v, const unsigned char *stick_w);
-void gx_apply_pole_forces(const struct gx_system *sys, const gx_layout *L, const double *x,
-                          const double *Pf, const double *Qf, int with_free, double *q);
+void gx_apply(const struct gx_system *sys, const gx_layout *L, const double *x, const double *Pf,
+              const double *Qf, double *q, double *xs);
+void gx_residual(const struct gx_system *sys, const gx_layout *L, const double *q, const double *x,
+                 const double *b, double *r, gx_resid *st);
+void gx_rhs_rows(const struct gx_system *sys, const gx_layout *L, const double *a0, const double *Pf,
+                 const double *Qf, double *b);
 void gx_rel_acc(const struct gx_system *sys, size_t i, const double *q, int with_c, double *lin, double *ang);
-void gx_rows_of(const struct gx_system *sys, const gx_layout *L, const double *q, int with_c, double *out);
 void gx_reaction_split(const struct gx_system *sys, const gx_layout *L, size_t i, const double *x,
                        double *R, double *M, double *Hv, double *Hw);
 void gx_form_dense(const struct gx_system *sys, const gx_layout *L, double *A, double *hbuf);
@@ -142,8 +160,12 @@ double gx_wdot(double inv_m, const double *invI, const double *u, const double *
 
 /* factor.c */
 int gx_factor_build(gx_factor *F, const struct gx_system *sys, const gx_layout *L, gx_solver_kind kind,
-                    double *hbuf, gx_error *err);
-void gx_factor_solve(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x);
+                    double *hbuf, double *b, gx_error *err);
+void gx_factor_solve(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x);
+void gx_structured_rhs(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *a0,
+                       const double *Pf, const double *Qf, double *b);
+void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
+                        const double *Qf, double *x, double *q, double *xs);
 double gx_condition_estimate(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *tmp,
                              double *tmp2);
 void gx_factor_free(gx_factor *F);
@@ -159,9 +181,11 @@ int gx_solve_config(const struct gx_system *sys, struct gx_work *w, const unsign
                     gx_config_result *cr, gx_error *err);
 int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w);
 void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const double *N);
-void gx_stack_xs(const struct gx_system *sys, const struct gx_work *w, double *xs);
-double gx_min_delta_z(const struct gx_system *sys, struct gx_work *w, double *by_body);
-double gx_delta_z_of(const struct gx_system *sys, const double *dq, double *by_body);
+double gx_min_delta_z(const struct gx_system *sys, const struct gx_work *w, double *by_body);
+double gx_load_delta_z(const gx_load *ld, const double *xs, double *f0);
+double gx_carrier_delta_z(const struct gx_system *sys, const double *f0);
+void gx_friction_zero(const struct gx_system *sys, struct gx_work *w);
+const double *gx_row_wrench(const struct gx_work *w, size_t i, double *buf);
 void gx_record_iteration(const struct gx_system *sys, struct gx_work *w, int k, int has_rel, double rel);
 
 /* friction.c: the friction iteration of one round */

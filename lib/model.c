@@ -4,6 +4,7 @@
 #include "internal.h"
 #include "vec3.h"
 
+#include <float.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -65,6 +66,32 @@ void gx_basis_complement(const double *B, int n, double *F, int *nf)
 
 static void set_identity(double *B) { static const double E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}; memcpy(B, E, sizeof E); }
 
+/* D = (B Bᵀ)⁻¹ B for n ≤ 3 independent rows; returns whether B is orthonormal
+   to rounding (then D = B). */
+static int dual_basis(const double *B, int n, double *D)
+{
+    double G[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, Gi[9], off = 0;
+    for (int j = 0; j < n; j++)
+        for (int k = 0; k < n; k++) {
+            G[3 * j + k] = v3_dot(B + 3 * j, B + 3 * k);
+            off = fmax(off, fabs(G[3 * j + k] - (j == k)));
+        }
+    memcpy(D, B, (size_t)(3 * n) * sizeof *D);
+    if (off <= 8 * DBL_EPSILON) return 1;
+    if (n == 2) {
+        double det = G[0] * G[4] - G[1] * G[3];
+        double g[9] = {G[4] / det, -G[1] / det, 0, -G[3] / det, G[0] / det, 0, 0, 0, 1};
+        memcpy(Gi, g, sizeof g);
+    } else {
+        m3_inverse(Gi, G);
+    }
+    for (int j = 0; j < n; j++) {
+        v3_zero(D + 3 * j);
+        for (int k = 0; k < n; k++) v3_axpy(D + 3 * j, Gi[3 * j + k], B + 3 * k);
+    }
+    return 0;
+}
+
 static void joint_bases(gx_load *ld, const gx_joint_def *j)
 {
     double e[3] = {0, 0, 1};
@@ -89,6 +116,8 @@ static void joint_bases(gx_load *ld, const gx_joint_def *j)
     }
     gx_basis_complement(ld->Bv, ld->nv, ld->Fv, &ld->nfv);
     gx_basis_complement(ld->Bw, ld->nw, ld->Fw, &ld->nfw);
+    int ov = dual_basis(ld->Bv, ld->nv, ld->Dv), ow = dual_basis(ld->Bw, ld->nw, ld->Dw);
+    ld->dual = !(ov && ow);
 }
 
 /* Nearest rotation by Newton–Schulz, R ← ½R(3E − RᵀR): quadratic from the
@@ -309,7 +338,7 @@ gx_system *gx_system_new(const gx_system_def *def, gx_error *err)
     sys->inv_m0 = 1.0 / def->carrier.mass;
     body_inertia(&def->carrier, E, sys->I0, sys->invI0);
     if (def->carrier.has_angular_velocity) v3_set(sys->w0, def->carrier.angular_velocity);
-    free_accelerations(&def->carrier, E, sys->I0, sys->invI0, sys->w0, def->gravity, sys->a0_lin, sys->a0_ang);
+    free_accelerations(&def->carrier, E, sys->I0, sys->invI0, sys->w0, def->gravity, sys->a0, sys->a0 + 3);
     for (size_t i = 0; i < sys->n; i++) {
         sys->loads[i].name = copy_string(&cursor, def->loads[i].body.name);
         build_load(sys, &sys->loads[i], &def->loads[i], def->gravity);

@@ -108,49 +108,78 @@ static gx_friction_state channel_state(unsigned char kind)
     return GX_STATE_NONE;
 }
 
-static size_t fill_joints(const struct gx_system *sys, const struct gx_work *w, gx_joint_result *out)
+static gx_friction_state joint_state(gx_friction_state slide, gx_friction_state turn)
 {
-    size_t j = 0;
-    for (size_t i = 0; i < sys->n; i++) {
-        if (!w->lay.held[i]) continue;
-        const gx_load *ld = &sys->loads[i];
-        gx_joint_result *r = &out[j++];
-        double Hv[3], Hw[3];
-        r->load = i;
-        r->type = ld->type;
-        gx_reaction_split(sys, &w->lay, i, w->x, r->force, r->moment, Hv, Hw);
-        m3_mul_v(r->force_load_axes, ld->C, r->force);
-        m3_mul_v(r->moment_load_axes, ld->C, r->moment);
-        r->n_translation = ld->nv;
-        r->n_rotation = ld->nw;
-        r->basis_translation = (const double (*)[3])ld->Bv;
-        r->basis_rotation = (const double (*)[3])ld->Bw;
-        size_t o = w->lay.off[i];
-        for (int k = 0; k < ld->nv; k++) r->multipliers_translation[k] = w->x[o + (size_t)k];
-        for (int k = 0; k < ld->nw; k++) r->multipliers_rotation[k] = w->x[o + w->lay.ntr[i] + (size_t)k];
-        r->slide = channel_state(w->kind_v[i]);
-        r->turn = channel_state(w->kind_w[i]);
-        r->state = (r->slide == GX_STATE_STICK || r->turn == GX_STATE_STICK) ? GX_STATE_STICK
-                   : (r->slide == GX_STATE_SLIP || r->turn == GX_STATE_SLIP) ? GX_STATE_SLIP
-                                                                            : GX_STATE_NONE;
-        v3_zero(r->friction_force);
-        v3_zero(r->friction_moment);
-        if (w->kind_v[i] == GX_CH_STUCK) v3_set(r->friction_force, Hv);
-        else if (w->fric) v3_set(r->friction_force, w->Pf + 3 * i);
-        if (w->kind_w[i] == GX_CH_STUCK) v3_set(r->friction_moment, Hw);
-        else if (w->fric) v3_set(r->friction_moment, w->Qf + 3 * i);
-    }
-    return j;
+    if (slide == GX_STATE_STICK || turn == GX_STATE_STICK) return GX_STATE_STICK;
+    if (slide == GX_STATE_SLIP || turn == GX_STATE_SLIP) return GX_STATE_SLIP;
+    return GX_STATE_NONE;
 }
 
-static void fill_motion(const struct gx_system *sys, const double *q, gx_motion *m)
+static void fill_joint(const struct gx_system *sys, const struct gx_work *w, size_t i, gx_joint_result *r)
 {
+    const gx_load *ld = &sys->loads[i];
+    const double *xs = w->xs + 6 * i;
+    r->load = i;
+    r->type = ld->type;
+    v3_set(r->force, xs);
+    v3_set(r->moment, xs + 3);
+    m3_mul_v(r->force_load_axes, ld->C, r->force);
+    m3_mul_v(r->moment_load_axes, ld->C, r->moment);
+    r->n_translation = ld->nv;
+    r->n_rotation = ld->nw;
+    r->basis_translation = (const double (*)[3])ld->Bv;
+    r->basis_rotation = (const double (*)[3])ld->Bw;
+    size_t o = w->lay.off[i];
+    for (int k = 0; k < ld->nv; k++) r->multipliers_translation[k] = w->x[o + (size_t)k];
+    for (int k = 0; k < ld->nw; k++) r->multipliers_rotation[k] = w->x[o + w->lay.ntr[i] + (size_t)k];
+    r->slide = channel_state(w->kind_v[i]);
+    r->turn = channel_state(w->kind_w[i]);
+    r->state = joint_state(r->slide, r->turn);
+    v3_zero(r->friction_force);
+    v3_zero(r->friction_moment);
+    if (w->fric) {
+        v3_set(r->friction_force, w->Pf + 3 * i);
+        v3_set(r->friction_moment, w->Qf + 3 * i);
+    }
+    if (r->slide == GX_STATE_STICK || r->turn == GX_STATE_STICK) {
+        double R[3], M[3], Hv[3], Hw[3];
+        gx_reaction_split(sys, &w->lay, i, w->x, R, M, Hv, Hw);
+        if (r->slide == GX_STATE_STICK) v3_set(r->friction_force, Hv);
+        if (r->turn == GX_STATE_STICK) v3_set(r->friction_moment, Hw);
+    }
+}
+
+/* One sweep over the loads for the report: the held joints, the
+   accelerations in own axes, min ΔZ body by body (by_body may be NULL).
+   *acc gets the sum of every number written, so one test says all are finite. */
+static size_t report_pass(const struct gx_system *sys, const struct gx_work *w, gx_joint_result *out,
+                          gx_motion *m, double *by_body, double *dz, double *acc)
+{
+    const double *q = w->q;
+    double f0[6] = {0, 0, 0, 0, 0, 0}, total = 0, sum = 0;
+    size_t j = 0;
     v3_set(m->carrier.linear, q);
     v3_set(m->carrier.angular, q + 3);
     for (size_t i = 0; i < sys->n; i++) {
-        m3_mul_v(m->loads[i].linear, sys->loads[i].C, q + 6 * (i + 1));
-        m3_mul_v(m->loads[i].angular, sys->loads[i].C, q + 6 * (i + 1) + 3);
+        const gx_load *ld = &sys->loads[i];
+        const double *qi = q + 6 * (i + 1);
+        m3_mul_v(m->loads[i].linear, ld->C, qi);
+        m3_mul_v(m->loads[i].angular, ld->C, qi + 3);
+        double W[6];
+        double z = gx_load_delta_z(ld, gx_row_wrench(w, i, W), f0);
+        if (by_body) by_body[i + 1] = z;
+        total += z;
+        sum += qi[0] + qi[1] + qi[2] + qi[3] + qi[4] + qi[5];
+        if (!w->lay.held[i]) continue;
+        gx_joint_result *r = &out[j++];
+        fill_joint(sys, w, i, r);
+        for (int k = 0; k < 3; k++) sum += r->force[k] + r->moment[k] + r->friction_force[k] + r->friction_moment[k];
     }
+    double z0 = gx_carrier_delta_z(sys, f0);
+    if (by_body) by_body[0] = z0;
+    *dz = total + z0;
+    *acc = sum + q[0] + q[1] + q[2] + q[3] + q[4] + q[5];
+    return j;
 }
 
 /* S = Σ ½(m V̇² + ω̇ᵀIω̇) + ω̇·(ω × Iω): the energy of accelerations (1.3). */
@@ -172,22 +201,13 @@ double gx_energy_s(const struct gx_system *sys, const double *q)
 }
 
 /* ½ bᵀx, ½ xᵀAx, ‖Ax − b‖/‖b‖, the backward error and max |J q̈ + c| of the
-   state in w, from one pass: Ax − b is J q̈ + c, since q̈ = a + 𝓜⁻¹Jᵀx. */
-static void fill_diagnostics(const struct gx_system *sys, struct gx_work *w, gx_diagnostics *d)
+   state in w, from the sums of its last residual pass (Ax − b = J q̈ + c,
+   since q̈ = a + 𝓜⁻¹Jᵀx). */
+static void fill_diagnostics(const struct gx_system *sys, const struct gx_work *w, gx_diagnostics *d)
 {
-    gx_layout *L = &w->lay;
-    size_t n = L->n_rows;
-    gx_rows_of(sys, L, w->q, 1, w->tmp2);
-    double bx = 0, rx = 0, res = 0, bn = 0, xn = 0, viol = 0;
-    for (size_t r = 0; r < n; r++) {
-        double v = w->tmp2[r];
-        bx += w->b[r] * w->x[r];
-        rx += v * w->x[r];
-        res += v * v;
-        bn += w->b[r] * w->b[r];
-        xn += w->x[r] * w->x[r];
-        if (fabs(v) > viol) viol = fabs(v);
-    }
+    (void)sys;
+    size_t n = w->lay.n_rows;
+    double bx = w->res.bx, rx = w->res.rx, res = w->res.rr, bn = w->res.bb, xn = w->res.xx, viol = w->res.viol;
     d->constraint_rows = (int)n;
     d->half_b_Ainv_b = 0.5 * bx;
     d->half_x_A_x = 0.5 * (bx + rx);
@@ -205,7 +225,7 @@ static void fill_friction(const struct gx_system *sys, const struct gx_work *w, 
                           gx_friction_report *f)
 {
     f->active = 0;
-    for (size_t i = 0; i < sys->n; i++) f->active |= w->lay.held[i] && sys->loads[i].has_friction;
+    for (size_t i = 0; sys->any_friction && i < sys->n; i++) f->active |= w->lay.held[i] && sys->loads[i].has_friction;
     f->converged = cr->converged;
     f->method = cr->method;
     f->iterations = cr->iterations;
@@ -275,10 +295,10 @@ static int separation(const struct gx_system *sys, gx_solution *s, gx_error *err
     gx_config_result cr;
     w->record = 0;
     if (gx_solve_config(sys, w, w->held, &cr, err)) return -1;
-    sp->n_joints_after = fill_joints(sys, w, sp->joints_after);
-    fill_motion(sys, w->q, &sp->accelerations_after);
+    double acc;
+    sp->n_joints_after = report_pass(sys, w, sp->joints_after, &sp->accelerations_after, NULL,
+                                     &sp->min_delta_z_after, &acc);
     fill_friction(sys, w, &cr, &sp->friction_after);
-    sp->min_delta_z_after = gx_min_delta_z(sys, w, NULL);
     sp->energy_after = gx_energy_s(sys, w->q);
     double ds = 0;
     for (size_t b = 0; b <= sys->n; b++) {
@@ -309,16 +329,10 @@ static size_t base_rows(const struct gx_system *sys)
 }
 
 /* Every number the solution reports must be finite (response-format.md). */
-static int all_finite(const struct gx_system *sys, const gx_solution *s)
+static int all_finite(const gx_solution *s, double acc)
 {
-    double acc = s->min_delta_z + s->diagnostics.half_b_Ainv_b + s->diagnostics.half_x_A_x +
-                 s->diagnostics.residual + s->diagnostics.constraint_violation;
-    for (size_t j = 0; j < s->n_joints; j++)
-        for (int k = 0; k < 3; k++)
-            acc += s->joints[j].force[k] + s->joints[j].moment[k] + s->joints[j].friction_force[k] +
-                   s->joints[j].friction_moment[k];
-    const double *q = s->work_->q;
-    for (size_t k = 0; k < 6 * (sys->n + 1); k++) acc += q[k];
+    acc += s->min_delta_z + s->diagnostics.half_b_Ainv_b + s->diagnostics.half_x_A_x + s->diagnostics.residual +
+           s->diagnostics.constraint_violation;
     return isfinite(acc);
 }
 
@@ -353,9 +367,8 @@ gx_code gx_solve(const gx_system *sys, gx_solution *s, gx_error *err)
     gx_config_result cr;
     w->record = 1;
     if (gx_solve_config(sys, w, w->held, &cr, err)) return err->code;
-    s->n_joints = fill_joints(sys, w, s->joints);
-    fill_motion(sys, w->q, &s->accelerations);
-    s->min_delta_z = gx_min_delta_z(sys, w, s->delta_z_by_body);
+    double acc;
+    s->n_joints = report_pass(sys, w, s->joints, &s->accelerations, s->delta_z_by_body, &s->min_delta_z, &acc);
     fill_diagnostics(sys, w, &s->diagnostics);
     fill_friction(sys, w, &cr, &s->friction);
     config_warnings(s, &cr, w->cond, s->diagnostics.backward_error, "");
@@ -363,7 +376,7 @@ gx_code gx_solve(const gx_system *sys, gx_solution *s, gx_error *err)
         gx_fail(err, GX_INTERNAL, "", "out of memory");
         return err->code;
     }
-    if (!all_finite(sys, s)) {
+    if (!all_finite(s, acc)) {
         gx_fail(err, GX_ILL_CONDITIONED, "",
                 "the solution is not representable in double precision (condition estimate %.3g)", w->cond);
         return err->code;

@@ -2,7 +2,7 @@
    directions of friction, the stick/slip rounds (physics.md §4), each round
    factoring A once and running the friction iteration on it. */
 #include "internal.h"
-#include "vec3.h"
+#include "pole.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -11,9 +11,11 @@
 #define ZERO_IMPENDING 1e-12    /* m/s², rad/s² */
 #define MAX_ROUNDS 20
 
-/* Sliding F_f = −μ N û and turning M_f = −μ r_f N ŵ, for the channels that slip. */
+/* Sliding F_f = −μ N û and turning M_f = −μ r_f N ŵ, for the channels that
+   slip; the carrier takes them back, which moves its free acceleration. */
 void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const double *N)
 {
+    double f0[6] = {0, 0, 0, 0, 0, 0};
     for (size_t i = 0; i < sys->n; i++) {
         const gx_load *ld = &sys->loads[i];
         double *P = w->Pf + 3 * i, *Q = w->Qf + 3 * i;
@@ -24,77 +26,110 @@ void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const do
             v3_scale(P, -ld->mu * N[i], w->dir_v + 3 * i);
         if (w->kind_w[i] == GX_CH_VELOCITY || w->kind_w[i] == GX_CH_IMPENDING)
             v3_scale(Q, -ld->mu * ld->rf * N[i], w->dir_w + 3 * i);
+        double W[6], c[6];
+        v3_set(W, P);
+        v3_set(W + 3, Q);
+        gx_psit(ld->r0, W, c);
+        for (int k = 0; k < 6; k++) f0[k] -= c[k];
     }
+    gx_carrier_acc(sys, f0, w->a0f);
+    w->fric_zero = 0;
 }
 
-/* b = −(J a_f + c) at the current friction forces, x = A⁻¹ b, q̈, and
-   iterative refinement on the residual b − Ax = −(J q̈ + c) when the
-   condition estimate says rounding may have cost digits. */
+void gx_friction_zero(const struct gx_system *sys, struct gx_work *w)
+{
+    if (w->fric) {
+        memset(w->Pf, 0, 3 * sys->n * sizeof *w->Pf);
+        memset(w->Qf, 0, 3 * sys->n * sizeof *w->Qf);
+    }
+    memcpy(w->a0f, sys->a0, sizeof w->a0f);
+    w->fric_zero = 1;
+}
+
+/* b = −(J a_f + c) at the current friction forces, x = A⁻¹ b, q̈ and the
+   joints' R, M, then the residual b − Ax = −(J q̈ + c); iterative refinement
+   while it says rounding cost digits. */
 int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w)
 {
     gx_layout *L = &w->lay;
+    gx_factor *F = &w->fac;
     size_t n = L->n_rows;
-    const double *Pf = w->fric ? w->Pf : NULL, *Qf = w->fric ? w->Qf : NULL;
-    gx_apply_pole_forces(sys, L, NULL, Pf, Qf, 1, w->af);
-    gx_rows_of(sys, L, w->af, 1, w->b);
-    for (size_t r = 0; r < n; r++) w->x[r] = w->b[r] = -w->b[r];
-    gx_factor_solve(&w->fac, sys, L, w->x);
-    gx_apply_pole_forces(sys, L, w->x, Pf, Qf, 1, w->q);
+    const double *Pf = w->fric && !w->fric_zero ? w->Pf : NULL, *Qf = Pf ? w->Qf : NULL;
+    int ready = w->rhs_ready && w->fric_zero;
+    w->rhs_ready = 0;
+    if (F->kind == GX_SOLVER_STRUCTURED) {
+        if (!ready) gx_structured_rhs(F, sys, L, w->a0f, Pf, Qf, w->b);
+        gx_structured_back(F, sys, L, Pf, Qf, w->x, w->q, w->xs);
+    } else {
+        if (!ready) gx_rhs_rows(sys, L, w->a0f, Pf, Qf, w->b);
+        memcpy(w->x, w->b, n * sizeof *w->x);
+        gx_factor_solve(F, sys, L, w->x);
+        gx_apply(sys, L, w->x, Pf, Qf, w->q, w->xs);
+    }
+    gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
     if (n == 0) return 0;
     /* The residual is looked at whatever the condition estimate: the structured
        (Woodbury) route is not backward stable, and at estimates of only 1e3–1e5
        its residual can be 1e3 times rounding. Refine while the residual exceeds
        1e-14 ‖b‖ and each step still gains a factor of 2. */
-    double bn = 0;
-    for (size_t r = 0; r < n; r++) bn += w->b[r] * w->b[r];
     double prev = INFINITY;
     for (int step = 0; step < 3; step++) {
-        gx_rows_of(sys, L, w->q, 1, w->r);
-        double rn = 0;
-        for (size_t r = 0; r < n; r++) { w->r[r] = -w->r[r]; rn += w->r[r] * w->r[r]; }
-        if (rn <= 1e-28 * bn) break;
+        double rn = w->res.rr;
+        if (rn <= 1e-28 * w->res.bb) break;
         if (!(rn < prev * 0.25) || rn == 0) break;
         prev = rn;
-        gx_factor_solve(&w->fac, sys, L, w->r);
+        gx_factor_solve(F, sys, L, w->r);
         for (size_t r = 0; r < n; r++) w->x[r] += w->r[r];
-        gx_apply_pole_forces(sys, L, w->x, Pf, Qf, 1, w->q);
+        gx_apply(sys, L, w->x, Pf, Qf, w->q, w->xs);
+        gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
         w->refinement_steps++;
     }
     return 0;
 }
 
-/* x of the convergence test: every joint's R and M stacked. */
-void gx_stack_xs(const struct gx_system *sys, const struct gx_work *w, double *xs)
+/* ΔZ (2.2) of load i: ½ (a − q̈)ᵀ 𝓜 (a − q̈) with a the free motion friction
+   included, so a − q̈ is what the wrench of its rows alone accelerates; the
+   carrier takes −Ψᵀ(wrench) into f0. */
+double gx_load_delta_z(const gx_load *ld, const double *xs, double *f0)
 {
+    double t[3], u[3], c[6];
+    v3_cross(t, ld->rho, xs);
+    v3_add(t, t, xs + 3);
+    m3_mul_v(u, ld->invI, t);
+    gx_psit(ld->r0, xs, c);
+    for (int k = 0; k < 6; k++) f0[k] -= c[k];
+    return 0.5 * (ld->inv_m * v3_dot(xs, xs) + v3_dot(t, u));
+}
+
+double gx_carrier_delta_z(const struct gx_system *sys, const double *f0)
+{
+    double u[3];
+    m3_mul_v(u, sys->invI0, f0 + 3);
+    return 0.5 * (sys->inv_m0 * v3_dot(f0, f0) + v3_dot(f0 + 3, u));
+}
+
+/* The wrench of all load i's rows, stuck friction rows included: xs unless it sticks. */
+const double *gx_row_wrench(const struct gx_work *w, size_t i, double *buf)
+{
+    const gx_layout *L = &w->lay;
+    if (!L->stick_v[i] && !L->stick_w[i]) return w->xs + 6 * i;
+    gx_rows_sum((const double (*)[3])L->e[L->off[i]], L->ntr[i], lay_rows(L, i), w->x + L->off[i], buf);
+    return buf;
+}
+
+/* min ΔZ body by body at the current solution. */
+double gx_min_delta_z(const struct gx_system *sys, const struct gx_work *w, double *by_body)
+{
+    double f0[6] = {0, 0, 0, 0, 0, 0}, total = 0;
     for (size_t i = 0; i < sys->n; i++) {
-        if (!w->lay.held[i]) { memset(xs + 6 * i, 0, 6 * sizeof *xs); continue; }
-        gx_reaction_split(sys, &w->lay, i, w->x, xs + 6 * i, xs + 6 * i + 3, NULL, NULL);
-    }
-}
-
-/* ΔZ (2.2) body by body: ½ (a − q̈)ᵀ 𝓜 (a − q̈), with a the free motion
-   friction included, so a − q̈ is what the reactions alone accelerate. */
-double gx_min_delta_z(const struct gx_system *sys, struct gx_work *w, double *by_body)
-{
-    gx_apply_pole_forces(sys, &w->lay, w->x, NULL, NULL, 0, w->dq);
-    return gx_delta_z_of(sys, w->dq, by_body);
-}
-
-/* The same from Δq̈ = q̈ − a already at hand. */
-double gx_delta_z_of(const struct gx_system *sys, const double *dq, double *by_body)
-{
-    double total = 0;
-    for (size_t b = 0; b <= sys->n; b++) {
-        const double *d = dq + 6 * b;
-        double m = b ? sys->loads[b - 1].m : sys->m0;
-        const double *I = b ? sys->loads[b - 1].I : sys->I0;
-        double Iw[3];
-        m3_mul_v(Iw, I, d + 3);
-        double z = 0.5 * (m * v3_dot(d, d) + v3_dot(d + 3, Iw));
-        if (by_body) by_body[b] = z;
+        double W[6];
+        double z = gx_load_delta_z(&sys->loads[i], gx_row_wrench(w, i, W), f0);
+        if (by_body) by_body[i + 1] = z;
         total += z;
     }
-    return total;
+    double z0 = gx_carrier_delta_z(sys, f0);
+    if (by_body) by_body[0] = z0;
+    return total + z0;
 }
 
 /* Room for iteration k: cap_iter iterations of hist_n joints each. It grows
@@ -135,10 +170,16 @@ void gx_record_iteration(const struct gx_system *sys, struct gx_work *w, int k, 
     for (size_t i = 0; i < sys->n; i++) {
         if (!w->lay.held[i]) continue;
         gx_history_joint *h = &it->joints[j++];
-        double Hv[3], Hw[3];
-        gx_reaction_split(sys, &w->lay, i, w->x, h->force, h->moment, Hv, Hw);
-        v3_set(h->friction_force, w->kind_v[i] == GX_CH_STUCK ? Hv : w->Pf + 3 * i);
-        v3_set(h->friction_moment, w->kind_w[i] == GX_CH_STUCK ? Hw : w->Qf + 3 * i);
+        v3_set(h->force, w->xs + 6 * i);
+        v3_set(h->moment, w->xs + 6 * i + 3);
+        v3_set(h->friction_force, w->Pf + 3 * i);
+        v3_set(h->friction_moment, w->Qf + 3 * i);
+        if (w->kind_v[i] == GX_CH_STUCK || w->kind_w[i] == GX_CH_STUCK) {
+            double R[3], M[3], Hv[3], Hw[3];
+            gx_reaction_split(sys, &w->lay, i, w->x, R, M, Hv, Hw);
+            if (w->kind_v[i] == GX_CH_STUCK) v3_set(h->friction_force, Hv);
+            if (w->kind_w[i] == GX_CH_STUCK) v3_set(h->friction_moment, Hw);
+        }
     }
     w->n_iter = (size_t)k + 1;
 }
@@ -191,7 +232,8 @@ static int factor_layout(const struct gx_system *sys, struct gx_work *w, gx_erro
             w->cap_hbuf = need;
         }
     }
-    if (gx_factor_build(&w->fac, sys, L, kind, w->hbuf, err)) return -1;
+    if (gx_factor_build(&w->fac, sys, L, kind, w->hbuf, w->b, err)) return -1;
+    w->rhs_ready = 1;
     w->cond = gx_condition_estimate(&w->fac, sys, L, w->tmp, w->tmp2);
     return 0;
 }
@@ -216,13 +258,10 @@ int gx_solve_config(const struct gx_system *sys, struct gx_work *w, const unsign
     if (held != w->held) memcpy(w->held, held, sys->n);
     gx_layout_build(&w->lay, sys, w->held, NULL, NULL);
     if (factor_layout(sys, w, err)) return -1;
-    if (w->fric) {
-        memset(w->Pf, 0, 3 * sys->n * sizeof *w->Pf);
-        memset(w->Qf, 0, 3 * sys->n * sizeof *w->Qf);
-    }
+    gx_friction_zero(sys, w);
     gx_solve_at_friction(sys, w);
     int any_friction = 0;
-    for (size_t i = 0; i < sys->n; i++) any_friction |= held[i] && sys->loads[i].has_friction;
+    for (size_t i = 0; sys->any_friction && i < sys->n; i++) any_friction |= held[i] && sys->loads[i].has_friction;
     int any_stuck = 0;
     if (any_friction) channels_init(sys, w, &any_stuck);
     else memset(w->kind_v, 0, sys->n), memset(w->kind_w, 0, sys->n);

@@ -36,8 +36,8 @@ int gx_work_reserve(struct gx_work *w, const struct gx_system *sys)
     gx_layout *L = &w->lay;
     if (w->cap < n) {
         if (GROW(L->off, n) || GROW(L->held, n) || GROW(L->stick_v, n) || GROW(L->stick_w, n) ||
-            GROW(L->ntr, n) || GROW(L->nro, n) || GROW(w->held, n) || GROW(w->q, q) || GROW(w->af, q) ||
-            GROW(w->dq, q) || GROW(w->kind_v, n) || GROW(w->kind_w, n))
+            GROW(L->ntr, n) || GROW(L->nro, n) || GROW(w->held, n) || GROW(w->q, q) || GROW(w->xs, 6 * n) ||
+            GROW(w->kind_v, n) || GROW(w->kind_w, n))
             return -1;
         /* sized by capacity when first needed (below): drop the old size */
         free(w->q_before);
@@ -50,14 +50,14 @@ int gx_work_reserve(struct gx_work *w, const struct gx_system *sys)
     if (w->cap_rows < rows) {
         /* tmp and tmp2 also serve the condition estimate: at least one row */
         size_t r = rows ? rows : 1;
-        if (GROW(L->e, r) || GROW(w->x, r) || GROW(w->b, r) || GROW(w->r, r) || GROW(w->tmp, r) || GROW(w->tmp2, r))
+        if (GROW(L->e, r) || GROW(L->ed, r) || GROW(w->x, r) || GROW(w->b, r) || GROW(w->r, r) || GROW(w->tmp, r) || GROW(w->tmp2, r))
             return -1;
         w->cap_rows = rows;
     }
     if (sys->any_friction && w->cap_fric < n) {
         size_t m = w->cap;
         if (GROW(w->Pf, 3 * m) || GROW(w->Qf, 3 * m) || GROW(w->dir_v, 3 * m) || GROW(w->dir_w, 3 * m) ||
-            GROW(w->N, m) || GROW(w->xs, 6 * m) || GROW(w->xs_prev, 6 * m))
+            GROW(w->N, m) || GROW(w->xs_prev, 6 * m))
             return -1;
         w->cap_fric = m;
     }
@@ -69,10 +69,10 @@ void gx_work_free(struct gx_work *w)
 {
     if (!w) return;
     gx_layout *L = &w->lay;
-    free(L->off); free(L->held); free(L->stick_v); free(L->stick_w); free(L->ntr); free(L->nro); free(L->e);
+    free(L->off); free(L->held); free(L->stick_v); free(L->stick_w); free(L->ntr); free(L->nro); free(L->e); free(L->ed);
     gx_factor_free(&w->fac);
     free(w->held); free(w->x); free(w->b); free(w->r); free(w->tmp); free(w->tmp2); free(w->hbuf);
-    free(w->q); free(w->af); free(w->dq); free(w->q_before); free(w->Pf); free(w->Qf);
+    free(w->q); free(w->q_before); free(w->Pf); free(w->Qf);
     free(w->dir_v); free(w->dir_w); free(w->kind_v); free(w->kind_w); free(w->N);
     free(w->xs); free(w->xs_prev); free(w->aa); free(w->fidx); free(w->iters); free(w->hist);
     memset(w, 0, sizeof *w);

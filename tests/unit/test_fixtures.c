@@ -111,7 +111,7 @@ static void compare_joints(const char *name, json_t *je, json_t *jg, double tol)
 static void check_fixture(const char *name)
 {
     char path[512];
-    size_t n, m;
+    size_t n = 0, m = 0;
     snprintf(path, sizeof path, "%s/%s.request.json", fixture_dir(), name);
     char *req = slurp(path, &n);
     if (!req) fail_msg("cannot read %s (set GAUSSRX_FIXTURES to the fixtures folder)", path);

@@ -1,0 +1,132 @@
+/* Per-load kernels of the passes over the loads, in "pole space": six-vectors
+   (linear, angular) of accelerations at a joint's pole and wrenches (force,
+   couple) acting there, carrier coordinates. With Ψ_i the carrier's motion
+   carried to the pole of joint i, Ψ v = (v_lin + v_ang × r0, v_ang), the rows
+   of joint i are J_i q̈ = S_i (pole(q̈_i) − Ψ_i q̈_0), S_i its held
+   directions (physics.md §2). Inlined into every pass that needs them. */
+#ifndef GX_POLE_H
+#define GX_POLE_H
+
+#include "internal.h"
+#include "vec3.h"
+
+/* Ψ v */
+static inline void gx_psi(const double *r0, const double *v, double *out)
+{
+    double t[3];
+    v3_cross(t, v + 3, r0);
+    v3_add(out, v, t);
+    v3_set(out + 3, v + 3);
+}
+
+/* Ψᵀ w: a wrench at the pole moved to the carrier's centre of mass */
+static inline void gx_psit(const double *r0, const double *w, double *out)
+{
+    double t[3];
+    v3_cross(t, r0, w);
+    v3_set(out, w);
+    v3_add(out + 3, w + 3, t);
+}
+
+/* ξ_i = J_i a_f + c_i over all six directions: how the pole would part if
+   the joint let go, with friction (P, Q at the pole, or none) on the load and
+   the carrier's free acceleration a0 (friction on it included). b_i = −S_i ξ_i. */
+static inline void gx_xi(const gx_load *ld, const double *a0, const double *P, const double *Q, double *xi)
+{
+    double al[3], aw[3], t[3];
+    v3_set(al, ld->a_lin);
+    v3_set(aw, ld->a_ang);
+    if (P) {
+        double u[3];
+        v3_axpy(al, ld->inv_m, P);
+        v3_cross(t, ld->rho, P);
+        v3_add(t, t, Q);
+        m3_mul_v(u, ld->invI, t);
+        v3_add(aw, aw, u);
+    }
+    v3_cross(t, aw, ld->rho);
+    v3_add(xi, al, t);
+    v3_cross(t, a0 + 3, ld->r0);
+    v3_sub(xi, xi, t);
+    v3_sub(xi, xi, a0);
+    v3_add(xi, xi, ld->cv);
+    v3_sub(xi + 3, aw, a0 + 3);
+    v3_add(xi + 3, xi + 3, ld->cw);
+}
+
+/* The rows of load i (first row e, nt translation rows) applied to a six-vector. */
+static inline void gx_rows_dot(const double (*e)[3], int nt, int n, const double *v, double *out)
+{
+    int k = 0;
+    for (; k < nt; k++) out[k] = v3_dot(e[k], v);
+    for (; k < n; k++) out[k] = v3_dot(e[k], v + 3);
+}
+
+/* Σ_k x_k e_k: the force (translation rows) and couple (rotation rows) at the pole. */
+static inline void gx_rows_sum(const double (*e)[3], int nt, int n, const double *x, double *w)
+{
+    v3_zero(w);
+    v3_zero(w + 3);
+    int k = 0;
+    for (; k < nt; k++) v3_axpy(w, x[k], e[k]);
+    for (; k < n; k++) v3_axpy(w + 3, x[k], e[k]);
+}
+
+/* The wrench W of load i's rows at x, and its held part R, M into xs (the
+   stuck friction rows' part is friction, not reaction). */
+static inline void gx_wrench(const struct gx_system *sys, const gx_layout *L, size_t i, const double *x, double *W,
+                             double *xs)
+{
+    int n = lay_rows(L, i);
+    if (!n) {
+        memset(W, 0, 6 * sizeof *W);
+        memset(xs, 0, 6 * sizeof *xs);
+        return;
+    }
+    gx_rows_sum((const double (*)[3])L->e[L->off[i]], L->ntr[i], n, x + L->off[i], W);
+    if (L->stick_v[i] || L->stick_w[i]) gx_reaction_split(sys, L, i, x, xs, xs + 3, NULL, NULL);
+    else memcpy(xs, W, 6 * sizeof *W);
+}
+
+/* The load's acceleration under the wrench w at its pole, free motion
+   included; the carrier takes −Ψᵀw (accumulated in f0). */
+static inline void gx_push(const gx_load *ld, const double *w, double *qi, double *f0)
+{
+    double t[3], c[6];
+    v3_cross(t, ld->rho, w);
+    v3_add(t, t, w + 3);
+    m3_mul_v(qi + 3, ld->invI, t);
+    v3_add(qi + 3, qi + 3, ld->a_ang);
+    v3_scale(qi, ld->inv_m, w);
+    v3_add(qi, qi, ld->a_lin);
+    gx_psit(ld->r0, w, c);
+    for (int k = 0; k < 6; k++) f0[k] -= c[k];
+}
+
+/* The carrier's acceleration: a0 + 𝓜_0⁻¹ f0. */
+static inline void gx_carrier_acc(const struct gx_system *sys, const double *f0, double *q0)
+{
+    double t[3];
+    v3_scale(q0, sys->inv_m0, f0);
+    v3_add(q0, q0, sys->a0);
+    m3_mul_v(t, sys->invI0, f0 + 3);
+    v3_add(q0 + 3, t, sys->a0 + 3);
+}
+
+/* 𝓜_p: the load's spatial inertia about its pole, wrench = 𝓜_p (pole acceleration, ω̇):
+   [[m E, m[ρ×]], [−m[ρ×], I + m(|ρ|²E − ρρᵀ)]], ρ the pole from the centre of mass. */
+static inline void gx_pole_inertia(const gx_load *ld, double (*M)[6])
+{
+    const double m = ld->m, *r = ld->rho;
+    double rr = v3_dot(r, r);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            M[i][j] = i == j ? m : 0.0;
+            M[3 + i][3 + j] = ld->I[3 * i + j] + m * ((i == j ? rr : 0.0) - r[i] * r[j]);
+        }
+    double B[3][3] = {{0, -m * r[2], m * r[1]}, {m * r[2], 0, -m * r[0]}, {-m * r[1], m * r[0], 0}};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) M[i][3 + j] = M[3 + j][i] = B[i][j];
+}
+
+#endif
