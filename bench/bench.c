@@ -4,7 +4,8 @@
  *   - heap held by the system and its solution, per load
  *   - the Soyuz-like example: decode / solve / encode shares
  * Usage: bench [--quick] [--max-loads N] [--soyuz FILE]
- *        bench --profile L K     (K structured solves of the L-load system, for perf/callgrind)
+ *        bench --profile L K [friction]   (K structured solves of the L-load system, with the
+ *                                          5 friction iterations of the table; for perf/callgrind)
  *        bench --emit L FILE     (the L-load system as a request document)
  * With build/peer/simbody_peer built (make test-peer), the table also times
  * Simbody on the same systems (its --time mode) and prints the ratio.
@@ -372,8 +373,8 @@ int main(int argc, char **argv)
         free_def(&d);
         return 0;
     }
-    if (argc == 4 && !strcmp(argv[1], "--profile")) {
-        gx_system_def d = make_system(strtoul(argv[2], NULL, 10), 0);
+    if ((argc == 4 || argc == 5) && !strcmp(argv[1], "--profile")) {
+        gx_system_def d = make_system(strtoul(argv[2], NULL, 10), argc == 5 && !strcmp(argv[4], "friction"));
         gx_error err;
         gx_system *sys = gx_system_new(&d, &err);
         gx_solution *sol = gx_solution_new();

@@ -21,9 +21,12 @@ int gx_layout_build(gx_layout *L, const struct gx_system *sys, const unsigned ch
         int nt = 0, nr = 0;
         if (ld->dual) {
             int a = 0, c = 0;
-            for (int k = 0; k < ld->nv; k++) v3_set(L->ed[r + a++], ld->Dv + 3 * k);
+            double Dv[9], Dw[9];
+            gx_dual_basis(ld->Bv, ld->nv, Dv);
+            gx_dual_basis(ld->Bw, ld->nw, Dw);
+            for (int k = 0; k < ld->nv; k++) v3_set(L->ed[r + a++], Dv + 3 * k);
             for (int k = 0; L->stick_v[i] && k < ld->nfv; k++) v3_set(L->ed[r + a++], ld->Fv + 3 * k);
-            for (int k = 0; k < ld->nw; k++) v3_set(L->ed[r + a + c++], ld->Dw + 3 * k);
+            for (int k = 0; k < ld->nw; k++) v3_set(L->ed[r + a + c++], Dw + 3 * k);
             for (int k = 0; L->stick_w[i] && k < ld->nfw; k++) v3_set(L->ed[r + a + c++], ld->Fw + 3 * k);
         }
         for (int k = 0; k < ld->nv; k++) v3_set(L->e[r + nt++], ld->Bv + 3 * k);
@@ -98,8 +101,17 @@ void gx_residual(const struct gx_system *sys, const gx_layout *L, const double *
     for (size_t i = 0; i < sys->n; i++) {
         int n = lay_rows(L, i);
         if (!n) continue;
-        double rel[6];
-        gx_rel_acc(sys, i, q, 1, rel, rel + 3);
+        const gx_load *ld = &sys->loads[i];
+        const double *qi = q + 6 * (i + 1);
+        double rel[6], p0[6], t[3];
+        /* J_i q̈ + c_i over all six directions: pole(q̈_i) − Ψ_i q̈_0 + c_i */
+        gx_psi(ld->r0, q, p0);
+        v3_cross(t, qi + 3, ld->rho);
+        v3_add(rel, qi, t);
+        v3_sub(rel, rel, p0);
+        v3_add(rel, rel, ld->cv);
+        v3_sub(rel + 3, qi + 3, p0 + 3);
+        v3_add(rel + 3, rel + 3, ld->cw);
         size_t o = L->off[i];
         gx_rows_dot((const double (*)[3])L->e[o], L->ntr[i], n, rel, r + o);
         for (int k = 0; k < n; k++) {

@@ -431,8 +431,7 @@ static double inv_norm1_hager(gx_factor *F, const struct gx_system *sys, const g
     return alt > est ? alt : est;
 }
 
-double gx_condition_estimate(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *tmp,
-                             double *tmp2)
+double gx_condition_estimate(gx_factor *F, const struct gx_system *sys, const gx_layout *L)
 {
     if (L->n_rows == 0) return F->cond = 1.0;
     if (F->kind == GX_SOLVER_DENSE) return F->cond;
@@ -442,8 +441,13 @@ double gx_condition_estimate(gx_factor *F, const struct gx_system *sys, const gx
        where it is large enough to matter, Hager's estimate (a few solves) sharpens it. */
     F->cond = F->anorm * F->dinv_bound;
     if (F->cond > COND_SHARPEN) {
-        double hager = F->anorm * inv_norm1_hager(F, sys, L, tmp, tmp2);
-        if (hager < F->cond) F->cond = hager;
+        /* rare (near the warnings), so its two vectors are not kept with the work */
+        double *tmp = malloc(2 * L->n_rows * sizeof *tmp);
+        if (tmp) {
+            double hager = F->anorm * inv_norm1_hager(F, sys, L, tmp, tmp + L->n_rows);
+            if (hager < F->cond) F->cond = hager;
+            free(tmp);
+        }
     }
     return F->cond;
 }

@@ -29,13 +29,6 @@ static double norm2(const double *v, size_t n)
     return sqrt(s);
 }
 
-static double rel_change(const double *a, const double *b, size_t n)
-{
-    double d = 0, s = 0;
-    for (size_t k = 0; k < n; k++) { d += (a[k] - b[k]) * (a[k] - b[k]); s += a[k] * a[k]; }
-    return s > 0 ? sqrt(d / s) : sqrt(d);
-}
-
 static size_t collect_slipping(const struct gx_system *sys, struct gx_work *w)
 {
     size_t nf = 0;
@@ -69,11 +62,15 @@ static void evaluate(const struct gx_system *sys, struct gx_work *w, size_t nf, 
 static int step_done(const struct gx_system *sys, struct gx_work *w, int k, double *steps, run *out)
 {
     size_t m = 6 * sys->n;
-    double rel = rel_change(w->xs, w->xs_prev, m);
-    double step = 0;
-    for (size_t j = 0; j < m; j++) step += (w->xs[j] - w->xs_prev[j]) * (w->xs[j] - w->xs_prev[j]);
+    double step = 0, size = 0;
+    for (size_t j = 0; j < m; j++) {
+        double a = w->xs[j], d = a - w->xs_prev[j];
+        step += d * d;
+        size += a * a;
+        w->xs_prev[j] = a;
+    }
+    double rel = size > 0 ? sqrt(step / size) : sqrt(step);
     steps[k % 4] = sqrt(step);
-    memcpy(w->xs_prev, w->xs, m * sizeof *w->xs);
     gx_record_iteration(sys, w, k, 1, rel);
     out->iterations = k;
     if (!isfinite(rel)) { out->diverged = 1; return 1; }

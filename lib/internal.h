@@ -29,7 +29,6 @@ typedef struct gx_load {
     double vrel[3];             /* relative velocity of the pole */
     double wrel[3];             /* relative angular velocity, C_iᵀω_i − ω_0 */
     double Bv[9], Bw[9];
-    double Dv[9], Dw[9];        /* dual bases (B Bᵀ)⁻¹ B: d_j · b_k = δ_jk */
     double mu, rf;
     char *name;
 } gx_load;
@@ -44,6 +43,7 @@ struct gx_system {
     unsigned char *released;    /* per load: 1 when options.release names it */
     size_t n_released;
     int any_friction;
+    int any_dual;               /* some load has ld->dual */
 };
 
 /* The rows of J for one configuration: per load, its held rows in the order
@@ -95,11 +95,12 @@ enum {
 struct gx_work {
     size_t cap;                 /* loads the arrays are sized for */
     size_t cap_rows, cap_fric;  /* rows; loads of the friction arrays */
+    size_t cap_ed;              /* rows of lay.ed */
     int fric;                   /* this system has friction: Pf.. are there */
     gx_layout lay;
     gx_factor fac;
     unsigned char *held;
-    double *x, *b, *r, *tmp, *tmp2;     /* rows */
+    double *x, *b, *r;          /* rows */
     double *hbuf;               /* dense only: 12 rows */
     size_t cap_hbuf;
     double *q, *q_before;       /* 6 (n+1) */
@@ -136,6 +137,7 @@ void gx_fail(gx_error *err, gx_code code, const char *pointer, const char *fmt, 
 
 /* model.c: the description -> the solver's model */
 void gx_basis_complement(const double *B, int n, double *F, int *nf);
+int gx_dual_basis(const double *B, int n, double *D);
 
 /* validate.c */
 int gx_validate_def(const gx_system_def *def, gx_error *err);
@@ -166,8 +168,7 @@ void gx_structured_rhs(gx_factor *F, const struct gx_system *sys, const gx_layou
                        const double *Pf, const double *Qf, double *b);
 void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
                         const double *Qf, double *x, double *q, double *xs);
-double gx_condition_estimate(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *tmp,
-                             double *tmp2);
+double gx_condition_estimate(gx_factor *F, const struct gx_system *sys, const gx_layout *L);
 void gx_factor_free(gx_factor *F);
 
 /* solve.c: one configuration */

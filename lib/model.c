@@ -68,7 +68,7 @@ static void set_identity(double *B) { static const double E[9] = {1, 0, 0, 0, 1,
 
 /* D = (B Bᵀ)⁻¹ B for n ≤ 3 independent rows; returns whether B is orthonormal
    to rounding (then D = B). */
-static int dual_basis(const double *B, int n, double *D)
+int gx_dual_basis(const double *B, int n, double *D)
 {
     double G[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, Gi[9], off = 0;
     for (int j = 0; j < n; j++)
@@ -116,8 +116,8 @@ static void joint_bases(gx_load *ld, const gx_joint_def *j)
     }
     gx_basis_complement(ld->Bv, ld->nv, ld->Fv, &ld->nfv);
     gx_basis_complement(ld->Bw, ld->nw, ld->Fw, &ld->nfw);
-    int ov = dual_basis(ld->Bv, ld->nv, ld->Dv), ow = dual_basis(ld->Bw, ld->nw, ld->Dw);
-    ld->dual = !(ov && ow);
+    double D[9];
+    ld->dual = !(gx_dual_basis(ld->Bv, ld->nv, D) && gx_dual_basis(ld->Bw, ld->nw, D));
 }
 
 /* Nearest rotation by Newton–Schulz, R ← ½R(3E − RᵀR): quadratic from the
@@ -343,6 +343,7 @@ gx_system *gx_system_new(const gx_system_def *def, gx_error *err)
         sys->loads[i].name = copy_string(&cursor, def->loads[i].body.name);
         build_load(sys, &sys->loads[i], &def->loads[i], def->gravity);
         sys->any_friction |= sys->loads[i].has_friction;
+        sys->any_dual |= sys->loads[i].dual;
     }
     sys->opt = def->options;
     sys->opt.release = NULL;

@@ -93,8 +93,13 @@ static void warn(gx_solution *s, const char *code, const char *pointer, const ch
 {
     if (s->n_warnings >= 16) return;
     gx_warning *wn = &s->warnings[s->n_warnings++];
-    snprintf(wn->code, sizeof wn->code, "%s", code);
-    snprintf(wn->pointer, sizeof wn->pointer, "%s", pointer ? pointer : "");
+    size_t nc = strlen(code), np = pointer ? strlen(pointer) : 0;
+    if (nc >= sizeof wn->code) nc = sizeof wn->code - 1;
+    if (np >= sizeof wn->pointer) np = sizeof wn->pointer - 1;
+    memcpy(wn->code, code, nc);
+    wn->code[nc] = 0;
+    if (np) memcpy(wn->pointer, pointer, np);
+    wn->pointer[np] = 0;
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(wn->message, sizeof wn->message, fmt, ap);

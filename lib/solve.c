@@ -234,7 +234,7 @@ static int factor_layout(const struct gx_system *sys, struct gx_work *w, gx_erro
     }
     if (gx_factor_build(&w->fac, sys, L, kind, w->hbuf, w->b, err)) return -1;
     w->rhs_ready = 1;
-    w->cond = gx_condition_estimate(&w->fac, sys, L, w->tmp, w->tmp2);
+    w->cond = gx_condition_estimate(&w->fac, sys, L);
     return 0;
 }
 

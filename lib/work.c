@@ -48,11 +48,14 @@ int gx_work_reserve(struct gx_work *w, const struct gx_system *sys)
     }
     if (sys->n_released && !w->q_before && GROW(w->q_before, 6 * (w->cap + 1))) return -1;
     if (w->cap_rows < rows) {
-        /* tmp and tmp2 also serve the condition estimate: at least one row */
         size_t r = rows ? rows : 1;
-        if (GROW(L->e, r) || GROW(L->ed, r) || GROW(w->x, r) || GROW(w->b, r) || GROW(w->r, r) || GROW(w->tmp, r) || GROW(w->tmp2, r))
-            return -1;
+        if (GROW(L->e, r) || GROW(w->x, r) || GROW(w->b, r) || GROW(w->r, r)) return -1;
         w->cap_rows = rows;
+    }
+    /* dual rows only where a custom joint's directions are not orthonormal */
+    if (sys->any_dual && w->cap_ed < rows) {
+        if (GROW(L->ed, rows)) return -1;
+        w->cap_ed = rows;
     }
     if (sys->any_friction && w->cap_fric < n) {
         size_t m = w->cap;
@@ -71,7 +74,7 @@ void gx_work_free(struct gx_work *w)
     gx_layout *L = &w->lay;
     free(L->off); free(L->held); free(L->stick_v); free(L->stick_w); free(L->ntr); free(L->nro); free(L->e); free(L->ed);
     gx_factor_free(&w->fac);
-    free(w->held); free(w->x); free(w->b); free(w->r); free(w->tmp); free(w->tmp2); free(w->hbuf);
+    free(w->held); free(w->x); free(w->b); free(w->r); free(w->hbuf);
     free(w->q); free(w->q_before); free(w->Pf); free(w->Qf);
     free(w->dir_v); free(w->dir_w); free(w->kind_v); free(w->kind_w); free(w->N);
     free(w->xs); free(w->xs_prev); free(w->aa); free(w->fidx); free(w->iters); free(w->hist);
