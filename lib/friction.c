@@ -54,7 +54,7 @@ static void evaluate(const struct gx_system *sys, struct gx_work *w, size_t nf, 
     memset(w->N, 0, sys->n * sizeof *w->N);
     for (size_t k = 0; k < nf; k++) w->N[w->fidx[k]] = u[k];
     gx_friction_forces(sys, w, w->N);
-    gx_solve_at_friction(sys, w);
+    gx_solve_at_friction(sys, w, 0);
     normals_of(sys, w, nf, g);
 }
 
@@ -84,8 +84,11 @@ static int step_done(const struct gx_system *sys, struct gx_work *w, int k, doub
 
 static void iteration_zero(const struct gx_system *sys, struct gx_work *w)
 {
-    gx_friction_zero(sys, w);
-    gx_solve_at_friction(sys, w);
+    /* the layout's ideal solution may be in w already (gx_solve_config's first solve) */
+    if (!(w->fric_zero && w->have_zero)) {
+        gx_friction_zero(sys, w);
+        gx_solve_at_friction(sys, w, 1);
+    }
     memcpy(w->xs_prev, w->xs, 6 * sys->n * sizeof *w->xs);
     w->n_iter = 0;
     gx_record_iteration(sys, w, 0, 0, 0.0);

@@ -109,6 +109,8 @@ struct gx_work {
     double a0f[6];              /* the carrier's free acceleration, friction on it included */
     int fric_zero;              /* Pf, Qf are all zero (a0f = a0) */
     int rhs_ready;              /* the factor pass left b (and P β, t) of zero friction */
+    int have_zero;              /* x, q̈ are the current layout's solution without friction */
+    int checked;                /* gx_refine has seen the current x */
     double *Pf, *Qf;            /* friction force / couple on each load at its pole, 3 n */
     double *dir_v, *dir_w;      /* channel directions, 3 n */
     unsigned char *kind_v, *kind_w;
@@ -180,7 +182,8 @@ typedef struct gx_config_result {
 
 int gx_solve_config(const struct gx_system *sys, struct gx_work *w, const unsigned char *held,
                     gx_config_result *cr, gx_error *err);
-int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w);
+int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w, int check);
+void gx_refine(const struct gx_system *sys, struct gx_work *w);
 void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const double *N);
 double gx_min_delta_z(const struct gx_system *sys, const struct gx_work *w, double *by_body);
 double gx_load_delta_z(const gx_load *ld, const double *xs, double *f0);

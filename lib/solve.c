@@ -47,9 +47,10 @@ void gx_friction_zero(const struct gx_system *sys, struct gx_work *w)
 }
 
 /* b = −(J a_f + c) at the current friction forces, x = A⁻¹ b, q̈ and the
-   joints' R, M, then the residual b − Ax = −(J q̈ + c); iterative refinement
-   while it says rounding cost digits. */
-int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w)
+   joints' R, M; with check, gx_refine too. A friction iteration leaves the
+   check to the end of its round: its intermediate iterates need no
+   refinement, and the residual pass would cost as much as the solve. */
+int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w, int check)
 {
     gx_layout *L = &w->lay;
     gx_factor *F = &w->fac;
@@ -66,8 +67,24 @@ int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w)
         gx_factor_solve(F, sys, L, w->x);
         gx_apply(sys, L, w->x, Pf, Qf, w->q, w->xs);
     }
+    w->have_zero = w->fric_zero;
+    w->checked = 0;
+    if (check) gx_refine(sys, w);
+    return 0;
+}
+
+/* The residual b − Ax = −(J q̈ + c) of the current solution, for the
+   diagnostics, and iterative refinement while it says rounding cost digits. */
+void gx_refine(const struct gx_system *sys, struct gx_work *w)
+{
+    if (w->checked) return;
+    w->checked = 1;
+    gx_layout *L = &w->lay;
+    gx_factor *F = &w->fac;
+    size_t n = L->n_rows;
+    const double *Pf = w->fric && !w->fric_zero ? w->Pf : NULL, *Qf = Pf ? w->Qf : NULL;
     gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
-    if (n == 0) return 0;
+    if (n == 0) return;
     /* The residual is looked at whatever the condition estimate: the structured
        (Woodbury) route is not backward stable, and at estimates of only 1e3–1e5
        its residual can be 1e3 times rounding. Refine while the residual exceeds
@@ -84,7 +101,6 @@ int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w)
         gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
         w->refinement_steps++;
     }
-    return 0;
 }
 
 /* ΔZ (2.2) of load i: ½ (a − q̈)ᵀ 𝓜 (a − q̈) with a the free motion friction
@@ -234,6 +250,7 @@ static int factor_layout(const struct gx_system *sys, struct gx_work *w, gx_erro
     }
     if (gx_factor_build(&w->fac, sys, L, kind, w->hbuf, w->b, err)) return -1;
     w->rhs_ready = 1;
+    w->have_zero = 0;
     w->cond = gx_condition_estimate(&w->fac, sys, L);
     return 0;
 }
@@ -259,7 +276,7 @@ int gx_solve_config(const struct gx_system *sys, struct gx_work *w, const unsign
     gx_layout_build(&w->lay, sys, w->held, NULL, NULL);
     if (factor_layout(sys, w, err)) return -1;
     gx_friction_zero(sys, w);
-    gx_solve_at_friction(sys, w);
+    gx_solve_at_friction(sys, w, 1);
     int any_friction = 0;
     for (size_t i = 0; sys->any_friction && i < sys->n; i++) any_friction |= held[i] && sys->loads[i].has_friction;
     int any_stuck = 0;
@@ -276,6 +293,7 @@ int gx_solve_config(const struct gx_system *sys, struct gx_work *w, const unsign
             gx_fail(err, GX_INTERNAL, "", "out of memory");
             return -1;
         }
+        gx_refine(sys, w);
         cr->rounds = round + 1;
         cr->converged = rr.converged;
         cr->iterations = rr.iterations;
