@@ -6,6 +6,7 @@
  * Usage: bench [--quick] [--max-loads N] [--soyuz FILE]
  *        bench --profile L K [friction]   (K structured solves of the L-load system, with the
  *                                          5 friction iterations of the table; for perf/callgrind)
+ *        bench --profile-file FILE K  (K solves of a request document's system)
  *        bench --emit L FILE     (the L-load system as a request document)
  * With build/peer/simbody_peer built (make test-peer), the table also times
  * Simbody on the same systems (its --time mode) and prints the ratio.
@@ -381,10 +382,29 @@ int main(int argc, char **argv)
         long k = strtol(argv[3], NULL, 10);
         double t0 = now();
         for (long i = 0; i < k; i++) gx_solve(sys, sol, NULL);
-        printf("%.3e s per solve\n", (now() - t0) / (double)k);
+        printf("%.3e s per solve (refinement steps %d, residual %.2e, condition estimate %.3g)\n",
+               (now() - t0) / (double)k, sol->diagnostics.refinement_steps, sol->diagnostics.residual,
+               sol->diagnostics.condition_estimate);
         gx_solution_free(sol);
         gx_system_free(sys);
         free_def(&d);
+        return 0;
+    }
+    if (argc == 4 && !strcmp(argv[1], "--profile-file")) {
+        size_t n;
+        char *json = read_file(argv[2], &n);
+        gx_limits lim = {0};
+        gx_error err;
+        gx_system *sys = json ? gx_decode(json, n, &lim, &err) : NULL;
+        if (!sys) { fprintf(stderr, "%s: cannot decode\n", argv[2]); return 1; }
+        gx_solution *sol = gx_solution_new();
+        long k = strtol(argv[3], NULL, 10);
+        double t0 = now();
+        for (long i = 0; i < k; i++) gx_solve(sys, sol, NULL);
+        printf("%.3e s per solve\n", (now() - t0) / (double)k);
+        gx_solution_free(sol);
+        gx_system_free(sys);
+        free(json);
         return 0;
     }
     for (int i = 1; i < argc; i++) {

@@ -68,13 +68,17 @@ void gx_reaction_split(const struct gx_system *sys, const gx_layout *L, size_t i
 void gx_apply(const struct gx_system *sys, const gx_layout *L, const double *x, const double *Pf, const double *Qf,
               double *q, double *xs)
 {
-    double f0[6] = {0, 0, 0, 0, 0, 0};
+    double f0[6];
+    gx_psum fs;
+    gx_ps_init(&fs, 6);
     for (size_t i = 0; i < sys->n; i++) {
         double W[6];
         gx_wrench(sys, L, i, x, W, xs + 6 * i);
         if (Pf) { v3_add(W, W, Pf + 3 * i); v3_add(W + 3, W + 3, Qf + 3 * i); }
-        gx_push(&sys->loads[i], W, q + 6 * (i + 1), f0);
+        gx_push(&sys->loads[i], W, q + 6 * (i + 1), fs.cur);
+        gx_ps_next(&fs);
     }
+    gx_ps_total(&fs, f0);
     gx_carrier_acc(sys, f0, q);
 }
 

@@ -86,10 +86,54 @@ static inline const double (*P_of(const gx_factor *F, size_t i))[6]
 /* 𝓜_p → P = 𝓜_p − U G⁻¹ Uᵀ, U = 𝓜_p Fᵀ, G = F 𝓜_p Fᵀ over the free
    directions (the sliding ones unless they stick, the turning ones likewise).
    Returns the free direction of the first bad pivot + 1, or 0. */
+/* P = 𝓜_p − Σ_j v_j v_jᵀ, with the rank known (the loops then unroll) */
+static inline void downdate(double (*M)[6], const double (*V)[6], int k)
+{
+    switch (k) {
+    case 1:
+        for (int a = 0; a < 6; a++)
+            for (int b = 0; b < 6; b++) M[a][b] -= V[0][a] * V[0][b];
+        break;
+    case 2:
+        for (int a = 0; a < 6; a++)
+            for (int b = 0; b < 6; b++) M[a][b] -= V[0][a] * V[0][b] + V[1][a] * V[1][b];
+        break;
+    case 3:
+        for (int a = 0; a < 6; a++)
+            for (int b = 0; b < 6; b++) M[a][b] -= V[0][a] * V[0][b] + V[1][a] * V[1][b] + V[2][a] * V[2][b];
+        break;
+    default:
+        for (int j = 0; j < k; j++)
+            for (int a = 0; a < 6; a++)
+                for (int b = 0; b < 6; b++) M[a][b] -= V[j][a] * V[j][b];
+    }
+}
+
+/* All three rotations free (a ball joint): F = [0 E], so with 𝓜_p = [[A, B], [Bᵀ, C]]
+   P = [[A − B C⁻¹ Bᵀ, 0], [0, 0]], the rotation block exactly zero. */
+static int articulate_ball(double (*M)[6])
+{
+    double C[3][3], W[3][3];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) C[i][j] = M[3 + i][3 + j];
+    int bad = chol_small(&C[0][0], 3, 3);
+    if (bad) return bad;
+    for (int a = 0; a < 3; a++) {
+        W[a][0] = M[a][3]; W[a][1] = M[a][4]; W[a][2] = M[a][5];
+        fwd_small(&C[0][0], 3, 3, W[a]);
+    }
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) M[a][b] -= v3_dot(W[a], W[b]);
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) M[a][3 + b] = M[3 + a][b] = M[3 + a][3 + b] = 0.0;
+    return 0;
+}
+
 static int articulate(const gx_load *ld, int nt, int nr, double (*M)[6])
 {
     int k = nt + nr;
     if (!k) return 0;
+    if (nt == 0 && nr == 3) return articulate_ball(M);
     double U[6][6], G[6][6], V[6][6];   /* V: the rows of (U L⁻ᵀ)ᵀ */
     const double *d[6];
     for (int j = 0; j < nt; j++) {
@@ -104,17 +148,14 @@ static int articulate(const gx_load *ld, int nt, int nr, double (*M)[6])
         for (int b = 0; b <= a; b++) G[a][b] = v3_dot(d[a], U[b] + (a < nt ? 0 : 3));
     int bad = chol_small(&G[0][0], k, 6);
     if (bad) return bad;
-    /* V = U L⁻ᵀ column by column (row j of V here), then P = 𝓜_p − Σ_j v_j v_jᵀ */
-    for (int j = 0; j < k; j++) {
+    /* V = U L⁻ᵀ column by column (row j of V here) */
+    for (int j = 0; j < k; j++)
         for (int c = 0; c < 6; c++) {
             double s = U[j][c];
             for (int l = 0; l < j; l++) s -= G[j][l] * V[l][c];
             V[j][c] = s * G[j][j];
         }
-        const double *v = V[j];
-        for (int a = 0; a < 6; a++)
-            for (int b = 0; b < 6; b++) M[a][b] -= v[a] * v[b];
-    }
+    downdate(M, (const double (*)[6])V, k);
     return 0;
 }
 
@@ -199,11 +240,9 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx
        s = Σ_k |h_k| from this pass and m bounding |𝓜₀⁻¹h_j| elementwise: |h_j| ≤ 1
        in its linear part and ≤ max(1, |r0|) in its angular part */
     double s[6] = {0, 0, 0, 0, 0, 0}, r0max = 1.0;
-    memset(F->K, 0, sizeof F->K);
-    memset(F->t, 0, sizeof F->t);
-    for (int k = 0; k < 3; k++) F->K[7 * k] = sys->m0;
-    for (int a = 0; a < 3; a++)
-        for (int c = 0; c < 3; c++) F->K[6 * (3 + a) + 3 + c] = sys->I0[3 * a + c];
+    gx_psum ks, ts;
+    gx_ps_init(&ks, 36);
+    gx_ps_init(&ts, 6);
     double anorm = 0.0, dinv = 0.0;
     for (size_t i = 0; i < sys->n; i++) {
         int n = lay_rows(L, i);
@@ -228,14 +267,21 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx
         anorm = row > anorm ? row : anorm;
         double rr = v3_dot(ld->r0, ld->r0);
         r0max = rr > r0max ? rr : r0max;
-        add_shifted(F->K, (const double (*)[6])M, ld->r0);
+        add_shifted(ks.cur, (const double (*)[6])M, ld->r0);
         memcpy(F->P + 36 * i, M, sizeof M);
         if (b) {
             double xi[6];
             gx_xi(ld, sys->a0, NULL, NULL, xi);
-            rhs_load((const double (*)[6])M, ld, e, nt, n, xi, b + L->off[i], F->pb + 6 * i, F->t);
+            rhs_load((const double (*)[6])M, ld, e, nt, n, xi, b + L->off[i], F->pb + 6 * i, ts.cur);
+            gx_ps_next(&ts);
         }
+        gx_ps_next(&ks);
     }
+    gx_ps_total(&ks, F->K);
+    gx_ps_total(&ts, F->t);
+    for (int k = 0; k < 3; k++) F->K[7 * k] += sys->m0;
+    for (int a = 0; a < 3; a++)
+        for (int c = 0; c < 3; c++) F->K[6 * (3 + a) + 3 + c] += sys->I0[3 * a + c];
     memcpy(F->LK, F->K, sizeof F->K);
     if (chol_small(F->LK, 6, 6)) {
         gx_fail(err, GX_ILL_CONDITIONED, "", "the carrier's effective inertia cannot be factored in double precision");
@@ -258,7 +304,8 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx
 void gx_structured_rhs(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *a0,
                        const double *Pf, const double *Qf, double *b)
 {
-    memset(F->t, 0, sizeof F->t);
+    gx_psum ts;
+    gx_ps_init(&ts, 6);
     for (size_t i = 0; i < sys->n; i++) {
         int n = lay_rows(L, i);
         if (!n) continue;
@@ -266,8 +313,10 @@ void gx_structured_rhs(gx_factor *F, const struct gx_system *sys, const gx_layou
         double xi[6];
         gx_xi(ld, a0, Pf ? Pf + 3 * i : NULL, Qf ? Qf + 3 * i : NULL, xi);
         rhs_load(P_of(F, i), ld, (const double (*)[3])L->e[L->off[i]], L->ntr[i], n, xi,
-                 b + L->off[i], F->pb + 6 * i, F->t);
+                 b + L->off[i], F->pb + 6 * i, ts.cur);
+        gx_ps_next(&ts);
     }
+    gx_ps_total(&ts, F->t);
 }
 
 /* The rows x is read against: D_i⁻¹ = Ẽ_i P_i Ẽ_iᵀ with Ẽ_i = (S_i S_iᵀ)⁻¹ S_i,
@@ -288,7 +337,9 @@ static void carrier_solve(const gx_factor *F, double *u)
 void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
                         const double *Qf, double *x, double *q, double *xs)
 {
-    double u[6], f0[6] = {0, 0, 0, 0, 0, 0};
+    double u[6], f0[6];
+    gx_psum fs;
+    gx_ps_init(&fs, 6);
     memcpy(u, F->t, sizeof u);
     carrier_solve(F, u);
     for (size_t i = 0; i < sys->n; i++) {
@@ -304,15 +355,19 @@ void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layo
         }
         gx_wrench(sys, L, i, x, W, xs + 6 * i);
         if (Pf) { v3_add(W, W, Pf + 3 * i); v3_add(W + 3, W + 3, Qf + 3 * i); }
-        gx_push(ld, W, qi, f0);
+        gx_push(ld, W, qi, fs.cur);
+        gx_ps_next(&fs);
     }
+    gx_ps_total(&fs, f0);
     gx_carrier_acc(sys, f0, q);
 }
 
 /* x ← A⁻¹ x for any right-hand side in x (refinement, condition estimate). */
 static void solve_structured(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x)
 {
-    double t[6] = {0, 0, 0, 0, 0, 0};
+    double t[6];
+    gx_psum ts;
+    gx_ps_init(&ts, 6);
     for (size_t i = 0; i < sys->n; i++) {
         int n = lay_rows(L, i);
         if (!n) continue;
@@ -320,8 +375,10 @@ static void solve_structured(gx_factor *F, const struct gx_system *sys, const gx
         gx_rows_sum(dual_rows(sys, L, i), L->ntr[i], n, x + L->off[i], beta);
         mv6(P_of(F, i), beta, pg);
         gx_psit(sys->loads[i].r0, pg, c);
-        for (int k = 0; k < 6; k++) t[k] -= c[k];
+        for (int k = 0; k < 6; k++) ts.cur[k] -= c[k];
+        gx_ps_next(&ts);
     }
+    gx_ps_total(&ts, t);
     carrier_solve(F, t);
     for (size_t i = 0; i < sys->n; i++) {
         int n = lay_rows(L, i);

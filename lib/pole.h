@@ -10,6 +10,49 @@
 #include "internal.h"
 #include "vec3.h"
 
+/* Sums over the loads, pairwise: the loads' terms go into cur, and every
+   GX_PS_BLOCK loads the block joins a binary counter of partial sums, so that
+   rounding grows with log L rather than L (the carrier's right-hand side, K
+   and its acceleration are such sums, and at 10⁵ loads a plain running sum
+   costs the residual two digits). */
+#define GX_PS_BLOCK 16
+#define GX_PS_LEVELS 48
+typedef struct gx_psum {
+    int n, in_block;
+    unsigned long blocks;
+    double cur[36];
+    double lvl[GX_PS_LEVELS][36];
+} gx_psum;
+
+static inline void gx_ps_init(gx_psum *p, int n)
+{
+    p->n = n;
+    p->in_block = 0;
+    p->blocks = 0;
+    memset(p->cur, 0, (size_t)n * sizeof *p->cur);
+}
+
+/* after each load's terms */
+static inline void gx_ps_next(gx_psum *p)
+{
+    if (++p->in_block < GX_PS_BLOCK) return;
+    p->in_block = 0;
+    unsigned long b = p->blocks++;
+    int k = 0;
+    for (; b & 1; b >>= 1, k++)
+        for (int j = 0; j < p->n; j++) p->cur[j] += p->lvl[k][j];
+    memcpy(p->lvl[k], p->cur, (size_t)p->n * sizeof *p->cur);
+    memset(p->cur, 0, (size_t)p->n * sizeof *p->cur);
+}
+
+static inline void gx_ps_total(const gx_psum *p, double *out)
+{
+    memcpy(out, p->cur, (size_t)p->n * sizeof *out);
+    for (int k = 0; k < GX_PS_LEVELS; k++)
+        if ((p->blocks >> k) & 1)
+            for (int j = 0; j < p->n; j++) out[j] += p->lvl[k][j];
+}
+
 /* Ψ v */
 static inline void gx_psi(const double *r0, const double *v, double *out)
 {

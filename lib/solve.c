@@ -15,8 +15,10 @@
    slip; the carrier takes them back, which moves its free acceleration. */
 void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const double *N)
 {
-    double f0[6] = {0, 0, 0, 0, 0, 0};
-    for (size_t i = 0; i < sys->n; i++) {
+    double f0[6];
+    gx_psum fs;
+    gx_ps_init(&fs, 6);
+    for (size_t i = 0; i < sys->n; i++, gx_ps_next(&fs)) {
         const gx_load *ld = &sys->loads[i];
         double *P = w->Pf + 3 * i, *Q = w->Qf + 3 * i;
         v3_zero(P);
@@ -30,8 +32,9 @@ void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const do
         v3_set(W, P);
         v3_set(W + 3, Q);
         gx_psit(ld->r0, W, c);
-        for (int k = 0; k < 6; k++) f0[k] -= c[k];
+        for (int k = 0; k < 6; k++) fs.cur[k] -= c[k];
     }
+    gx_ps_total(&fs, f0);
     gx_carrier_acc(sys, f0, w->a0f);
     w->fric_zero = 0;
 }
