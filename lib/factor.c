@@ -83,6 +83,18 @@ static inline const double (*P_of(const gx_factor *F, size_t i))[6]
     return (const double (*)[6])(F->P + 36 * i);
 }
 
+/* out = P_i v; a ball joint's P_i has its translation block only */
+static inline void pmv(const gx_factor *F, size_t i, const double *v, double *out)
+{
+    const double (*P)[6] = P_of(F, i);
+    if (F->ball[i]) {
+        for (int a = 0; a < 3; a++) out[a] = P[a][0] * v[0] + P[a][1] * v[1] + P[a][2] * v[2];
+        out[3] = out[4] = out[5] = 0.0;
+    } else {
+        mv6(P, v, out);
+    }
+}
+
 /* 𝓜_p → P = 𝓜_p − U G⁻¹ Uᵀ, U = 𝓜_p Fᵀ, G = F 𝓜_p Fᵀ over the free
    directions (the sliding ones unless they stick, the turning ones likewise).
    Returns the free direction of the first bad pivot + 1, or 0. */
@@ -182,6 +194,24 @@ static inline void add_shifted(double *K, const double (*P)[6], const double *r)
     }
 }
 
+/* The same for a ball joint's P = [[A, 0], [0, 0]]: Ψᵀ P Ψ = [[A, AY], [YᵀA, YᵀAY]],
+   row i of AY being r0 × a_i and column j of Yᵀ(AY) r0 × (column j of AY). */
+static inline void add_shifted_ball(double *K, const double (*P)[6], const double *r)
+{
+    double Z[3][3], c[3];
+    for (int i = 0; i < 3; i++) v3_cross(Z[i], r, P[i]);
+    for (int j = 0; j < 3; j++) {
+        double col[3] = {Z[0][j], Z[1][j], Z[2][j]};
+        v3_cross(c, r, col);
+        for (int i = 0; i < 3; i++) {
+            K[6 * i + j] += P[i][j];
+            K[6 * i + 3 + j] += Z[i][j];
+            K[6 * (3 + j) + i] += Z[i][j];
+            K[6 * (3 + i) + 3 + j] += c[i];
+        }
+    }
+}
+
 /* A bound of ‖D_i‖₁ (D_i = S_i Ω_i S_iᵀ, n rows): √n ‖D_i‖₂ ≤ √n trace Ω_i, with
    trace Ω_i = 3/m + (1 + |ρ|²) trace I⁻¹ − ρᵀI⁻¹ρ from the load alone; and the
    column sums s of |H_i|, h = −(e, r0×e) or −(0, e). */
@@ -201,6 +231,16 @@ static inline double block_norms(const gx_load *ld, const double (*e)[3], int nt
     return sqrt((double)n) * om;
 }
 
+static int grow_bytes(unsigned char **p, size_t *cap, size_t need)
+{
+    if (*cap >= need) return 0;
+    unsigned char *q = realloc(*p, need);
+    if (!q) return -1;
+    *p = q;
+    *cap = need;
+    return 0;
+}
+
 static int grow(double **p, size_t *cap, size_t need)
 {
     if (*cap >= need) return 0;
@@ -213,13 +253,13 @@ static int grow(double **p, size_t *cap, size_t need)
 
 /* The right-hand side of load i from ξ_i: its rows b_i = −S_i ξ_i, P_i β_i = −P_i ξ_i,
    and its share −Ψᵀ P_i β_i of t. */
-static inline void rhs_load(const double (*P)[6], const gx_load *ld, const double (*e)[3], int nt, int n,
+static inline void rhs_load(const gx_factor *F, size_t i, const gx_load *ld, const double (*e)[3], int nt, int n,
                             const double *xi, double *b, double *pb, double *t)
 {
     double c[6];
     gx_rows_dot(e, nt, n, xi, b);
     for (int k = 0; k < n; k++) b[k] = -b[k];
-    mv6(P, xi, pb);
+    pmv(F, i, xi, pb);
     for (int k = 0; k < 6; k++) pb[k] = -pb[k];
     gx_psit(ld->r0, pb, c);
     for (int k = 0; k < 6; k++) t[k] -= c[k];
@@ -232,7 +272,7 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx
 {
     size_t cap = sys->n ? sys->n : 1;
     if (grow(&F->P, &F->cap_P, 36 * cap) || grow(&F->pb, &F->cap_pb, 6 * cap) ||
-        grow(&F->pg, &F->cap_pg, 6 * cap)) {
+        grow(&F->pg, &F->cap_pg, 6 * cap) || grow_bytes(&F->ball, &F->cap_ball, cap)) {
         gx_fail(err, GX_INTERNAL, "", "out of memory");
         return -1;
     }
@@ -252,7 +292,9 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx
         int nt = L->ntr[i];
         double M[6][6];
         gx_pole_inertia(ld, M);
-        int bad = articulate(ld, L->stick_v[i] ? 0 : ld->nfv, L->stick_w[i] ? 0 : ld->nfw, M);
+        int ft = L->stick_v[i] ? 0 : ld->nfv, fr = L->stick_w[i] ? 0 : ld->nfw;
+        int ball = ft == 0 && fr == 3;
+        int bad = articulate(ld, ft, fr, M);
         if (bad) {
             char p[64];
             snprintf(p, sizeof p, "/loads/%zu/joint", i);
@@ -267,12 +309,14 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx
         anorm = row > anorm ? row : anorm;
         double rr = v3_dot(ld->r0, ld->r0);
         r0max = rr > r0max ? rr : r0max;
-        add_shifted(ks.cur, (const double (*)[6])M, ld->r0);
+        F->ball[i] = ball;
+        if (ball) add_shifted_ball(ks.cur, (const double (*)[6])M, ld->r0);
+        else add_shifted(ks.cur, (const double (*)[6])M, ld->r0);
         memcpy(F->P + 36 * i, M, sizeof M);
         if (b) {
             double xi[6];
             gx_xi(ld, sys->a0, NULL, NULL, xi);
-            rhs_load((const double (*)[6])M, ld, e, nt, n, xi, b + L->off[i], F->pb + 6 * i, ts.cur);
+            rhs_load(F, i, ld, e, nt, n, xi, b + L->off[i], F->pb + 6 * i, ts.cur);
             gx_ps_next(&ts);
         }
         gx_ps_next(&ks);
@@ -312,7 +356,7 @@ void gx_structured_rhs(gx_factor *F, const struct gx_system *sys, const gx_layou
         const gx_load *ld = &sys->loads[i];
         double xi[6];
         gx_xi(ld, a0, Pf ? Pf + 3 * i : NULL, Qf ? Qf + 3 * i : NULL, xi);
-        rhs_load(P_of(F, i), ld, (const double (*)[3])L->e[L->off[i]], L->ntr[i], n, xi,
+        rhs_load(F, i, ld, (const double (*)[3])L->e[L->off[i]], L->ntr[i], n, xi,
                  b + L->off[i], F->pb + 6 * i, ts.cur);
         gx_ps_next(&ts);
     }
@@ -349,7 +393,7 @@ void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layo
         if (n) {
             double pu[6], Pu[6];
             gx_psi(ld->r0, u, pu);
-            mv6(P_of(F, i), pu, Pu);
+            pmv(F, i, pu, Pu);
             for (int k = 0; k < 6; k++) W[k] = F->pb[6 * i + k] + Pu[k];
             gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, W, x + L->off[i]);
         }
@@ -373,7 +417,7 @@ static void solve_structured(gx_factor *F, const struct gx_system *sys, const gx
         if (!n) continue;
         double beta[6], c[6], *pg = F->pg + 6 * i;
         gx_rows_sum(dual_rows(sys, L, i), L->ntr[i], n, x + L->off[i], beta);
-        mv6(P_of(F, i), beta, pg);
+        pmv(F, i, beta, pg);
         gx_psit(sys->loads[i].r0, pg, c);
         for (int k = 0; k < 6; k++) ts.cur[k] -= c[k];
         gx_ps_next(&ts);
@@ -385,7 +429,7 @@ static void solve_structured(gx_factor *F, const struct gx_system *sys, const gx
         if (!n) continue;
         double pu[6], W[6];
         gx_psi(sys->loads[i].r0, t, pu);
-        mv6(P_of(F, i), pu, W);
+        pmv(F, i, pu, W);
         for (int k = 0; k < 6; k++) W[k] += F->pg[6 * i + k];
         gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, W, x + L->off[i]);
     }
@@ -514,6 +558,7 @@ void gx_factor_free(gx_factor *F)
     free(F->P);
     free(F->pb);
     free(F->pg);
+    free(F->ball);
     free(F->A);
     memset(F, 0, sizeof *F);
 }

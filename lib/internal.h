@@ -68,13 +68,14 @@ typedef struct gx_factor {
     double *P;
     double *pb;                 /* per load P_i β_i of the current right-hand side (6) */
     double *pg;                 /* the same for gx_factor_solve's (6) */
+    unsigned char *ball;        /* per load: P_i has its translation block only */
     double t[6];                /* the carrier's right-hand side K v = t of the current b */
     double K[36], LK[36];       /* carrier's effective inertia and its factor */
     /* dense */
     double *A;                  /* n×n, row-major; lower triangle holds the factor */
     double anorm, rcond, min_pivot, cond;
     double dinv_bound;          /* structured: max_i trace(D_i⁻¹) = max_i trace(P_i) */
-    size_t cap_P, cap_pb, cap_pg, cap_A;
+    size_t cap_P, cap_pb, cap_pg, cap_ball, cap_A;
 } gx_factor;
 
 /* What the last residual pass saw: r = b − Ax = −(J q̈ + c), with b and x. */

@@ -48,7 +48,7 @@ static inline void gx_ps_next(gx_psum *p)
 static inline void gx_ps_total(const gx_psum *p, double *out)
 {
     memcpy(out, p->cur, (size_t)p->n * sizeof *out);
-    for (int k = 0; k < GX_PS_LEVELS; k++)
+    for (int k = 0; (p->blocks >> k) != 0; k++)
         if ((p->blocks >> k) & 1)
             for (int j = 0; j < p->n; j++) out[j] += p->lvl[k][j];
 }
