@@ -7,6 +7,15 @@
 
 #include <string.h>
 
+/* Three rows that are exactly the carrier's axes (identity bases are set so). */
+static int is_axes(const double (*e)[3])
+{
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++)
+            if (e[a][b] != (a == b ? 1.0 : 0.0)) return 0;
+    return 1;
+}
+
 int gx_layout_build(gx_layout *L, const struct gx_system *sys, const unsigned char *held,
                     const unsigned char *stick_v, const unsigned char *stick_w)
 {
@@ -17,7 +26,7 @@ int gx_layout_build(gx_layout *L, const struct gx_system *sys, const unsigned ch
         L->stick_v[i] = L->held[i] && stick_v ? stick_v[i] : 0;
         L->stick_w[i] = L->held[i] && stick_w ? stick_w[i] : 0;
         L->off[i] = r;
-        if (!L->held[i]) { L->ntr[i] = L->nro[i] = 0; continue; }
+        if (!L->held[i]) { L->ntr[i] = L->nro[i] = L->ax[i] = 0; continue; }
         int nt = 0, nr = 0;
         if (ld->dual) {
             int a = 0, c = 0;
@@ -35,6 +44,8 @@ int gx_layout_build(gx_layout *L, const struct gx_system *sys, const unsigned ch
         for (int k = 0; L->stick_w[i] && k < ld->nfw; k++) v3_set(L->e[r + nt + nr++], ld->Fw + 3 * k);
         L->ntr[i] = (unsigned char)nt;
         L->nro[i] = (unsigned char)nr;
+        L->ax[i] = (unsigned char)((nt == 3 && is_axes((const double (*)[3])(L->e + r)) ? GX_AX_V : 0) |
+                                   (nr == 3 && is_axes((const double (*)[3])(L->e + r + nt)) ? GX_AX_W : 0));
         r += (size_t)(nt + nr);
     }
     L->n_loads = sys->n;
@@ -91,7 +102,7 @@ void gx_rhs_rows(const struct gx_system *sys, const gx_layout *L, const double *
         if (!n) continue;
         double xi[6], *bi = b + L->off[i];
         gx_xi(&sys->loads[i], a0, Pf ? Pf + 3 * i : NULL, Qf ? Qf + 3 * i : NULL, xi);
-        gx_rows_dot((const double (*)[3])L->e[L->off[i]], L->ntr[i], n, xi, bi);
+        gx_rows_dot((const double (*)[3])L->e[L->off[i]], L->ntr[i], n, L->ax[i], xi, bi);
         for (int k = 0; k < n; k++) bi[k] = -bi[k];
     }
 }
@@ -117,7 +128,7 @@ void gx_residual(const struct gx_system *sys, const gx_layout *L, const double *
         v3_sub(rel + 3, qi + 3, p0 + 3);
         v3_add(rel + 3, rel + 3, ld->cw);
         size_t o = L->off[i];
-        gx_rows_dot((const double (*)[3])L->e[o], L->ntr[i], n, rel, r + o);
+        gx_rows_dot((const double (*)[3])L->e[o], L->ntr[i], n, L->ax[i], rel, r + o);
         for (int k = 0; k < n; k++) {
             double v = r[o + k], xk = x[o + k], bk = b[o + k];
             r[o + k] = -v;

@@ -254,10 +254,10 @@ static int grow(double **p, size_t *cap, size_t need)
 /* The right-hand side of load i from ξ_i: its rows b_i = −S_i ξ_i, P_i β_i = −P_i ξ_i,
    and its share −Ψᵀ P_i β_i of t. */
 static inline void rhs_load(const gx_factor *F, size_t i, const gx_load *ld, const double (*e)[3], int nt, int n,
-                            const double *xi, double *b, double *pb, double *t)
+                            unsigned ax, const double *xi, double *b, double *pb, double *t)
 {
     double c[6];
-    gx_rows_dot(e, nt, n, xi, b);
+    gx_rows_dot(e, nt, n, ax, xi, b);
     for (int k = 0; k < n; k++) b[k] = -b[k];
     pmv(F, i, xi, pb);
     for (int k = 0; k < 6; k++) pb[k] = -pb[k];
@@ -316,7 +316,7 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx
         if (b) {
             double xi[6];
             gx_xi(ld, sys->a0, NULL, NULL, xi);
-            rhs_load(F, i, ld, e, nt, n, xi, b + L->off[i], F->pb + 6 * i, ts.cur);
+            rhs_load(F, i, ld, e, nt, n, L->ax[i], xi, b + L->off[i], F->pb + 6 * i, ts.cur);
             gx_ps_next(&ts);
         }
         gx_ps_next(&ks);
@@ -356,7 +356,7 @@ void gx_structured_rhs(gx_factor *F, const struct gx_system *sys, const gx_layou
         const gx_load *ld = &sys->loads[i];
         double xi[6];
         gx_xi(ld, a0, Pf ? Pf + 3 * i : NULL, Qf ? Qf + 3 * i : NULL, xi);
-        rhs_load(F, i, ld, (const double (*)[3])L->e[L->off[i]], L->ntr[i], n, xi,
+        rhs_load(F, i, ld, (const double (*)[3])L->e[L->off[i]], L->ntr[i], n, L->ax[i], xi,
                  b + L->off[i], F->pb + 6 * i, ts.cur);
         gx_ps_next(&ts);
     }
@@ -395,7 +395,7 @@ void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layo
             gx_psi(ld->r0, u, pu);
             pmv(F, i, pu, Pu);
             for (int k = 0; k < 6; k++) W[k] = F->pb[6 * i + k] + Pu[k];
-            gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, W, x + L->off[i]);
+            gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], W, x + L->off[i]);
         }
         gx_wrench(sys, L, i, x, W, xs + 6 * i);
         if (Pf) { v3_add(W, W, Pf + 3 * i); v3_add(W + 3, W + 3, Qf + 3 * i); }
@@ -416,7 +416,7 @@ static void solve_structured(gx_factor *F, const struct gx_system *sys, const gx
         int n = lay_rows(L, i);
         if (!n) continue;
         double beta[6], c[6], *pg = F->pg + 6 * i;
-        gx_rows_sum(dual_rows(sys, L, i), L->ntr[i], n, x + L->off[i], beta);
+        gx_rows_sum(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], x + L->off[i], beta);
         pmv(F, i, beta, pg);
         gx_psit(sys->loads[i].r0, pg, c);
         for (int k = 0; k < 6; k++) ts.cur[k] -= c[k];
@@ -431,7 +431,7 @@ static void solve_structured(gx_factor *F, const struct gx_system *sys, const gx
         gx_psi(sys->loads[i].r0, t, pu);
         pmv(F, i, pu, W);
         for (int k = 0; k < 6; k++) W[k] += F->pg[6 * i + k];
-        gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, W, x + L->off[i]);
+        gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], W, x + L->off[i]);
     }
 }
 

@@ -54,9 +54,12 @@ typedef struct gx_layout {
     unsigned char *held;        /* joint present in this configuration */
     unsigned char *stick_v, *stick_w;
     unsigned char *ntr, *nro;   /* translation rows [Bv | stuck Fv], then rotation rows [Bw | stuck Fw] */
+    unsigned char *ax;          /* GX_AX_V, GX_AX_W: that group is exactly the carrier's axes */
     double (*e)[3];             /* row directions */
     double (*ed)[3];            /* their dual basis, per joint group; only for loads with ld->dual */
 } gx_layout;
+
+enum { GX_AX_V = 1, GX_AX_W = 2 };
 
 static inline int lay_rows(const gx_layout *L, size_t i) { return L->ntr[i] + L->nro[i]; }
 

@@ -97,22 +97,25 @@ static inline void gx_xi(const gx_load *ld, const double *a0, const double *P, c
     v3_add(xi + 3, xi + 3, ld->cw);
 }
 
-/* The rows of load i (first row e, nt translation rows) applied to a six-vector. */
-static inline void gx_rows_dot(const double (*e)[3], int nt, int n, const double *v, double *out)
+/* The rows of load i (first row e, nt translation rows) applied to a six-vector;
+   ax (gx_layout) says which groups are the carrier's axes, where it is a copy. */
+static inline void gx_rows_dot(const double (*e)[3], int nt, int n, unsigned ax, const double *v, double *out)
 {
     int k = 0;
-    for (; k < nt; k++) out[k] = v3_dot(e[k], v);
-    for (; k < n; k++) out[k] = v3_dot(e[k], v + 3);
+    if (ax & GX_AX_V) { v3_set(out, v); k = 3; }
+    else for (; k < nt; k++) out[k] = v3_dot(e[k], v);
+    if (ax & GX_AX_W) v3_set(out + k, v + 3);
+    else for (; k < n; k++) out[k] = v3_dot(e[k], v + 3);
 }
 
 /* Σ_k x_k e_k: the force (translation rows) and couple (rotation rows) at the pole. */
-static inline void gx_rows_sum(const double (*e)[3], int nt, int n, const double *x, double *w)
+static inline void gx_rows_sum(const double (*e)[3], int nt, int n, unsigned ax, const double *x, double *w)
 {
-    v3_zero(w);
-    v3_zero(w + 3);
     int k = 0;
-    for (; k < nt; k++) v3_axpy(w, x[k], e[k]);
-    for (; k < n; k++) v3_axpy(w + 3, x[k], e[k]);
+    if (ax & GX_AX_V) { v3_set(w, x); k = 3; }
+    else { v3_zero(w); for (; k < nt; k++) v3_axpy(w, x[k], e[k]); }
+    if (ax & GX_AX_W) v3_set(w + 3, x + k);
+    else { v3_zero(w + 3); for (; k < n; k++) v3_axpy(w + 3, x[k], e[k]); }
 }
 
 /* The wrench W of load i's rows at x, and its held part R, M into xs (the
@@ -126,7 +129,7 @@ static inline void gx_wrench(const struct gx_system *sys, const gx_layout *L, si
         memset(xs, 0, 6 * sizeof *xs);
         return;
     }
-    gx_rows_sum((const double (*)[3])L->e[L->off[i]], L->ntr[i], n, x + L->off[i], W);
+    gx_rows_sum((const double (*)[3])L->e[L->off[i]], L->ntr[i], n, L->ax[i], x + L->off[i], W);
     if (L->stick_v[i] || L->stick_w[i]) gx_reaction_split(sys, L, i, x, xs, xs + 3, NULL, NULL);
     else memcpy(xs, W, 6 * sizeof *W);
 }

@@ -132,7 +132,7 @@ const double *gx_row_wrench(const struct gx_work *w, size_t i, double *buf)
 {
     const gx_layout *L = &w->lay;
     if (!L->stick_v[i] && !L->stick_w[i]) return w->xs + 6 * i;
-    gx_rows_sum((const double (*)[3])L->e[L->off[i]], L->ntr[i], lay_rows(L, i), w->x + L->off[i], buf);
+    gx_rows_sum((const double (*)[3])L->e[L->off[i]], L->ntr[i], lay_rows(L, i), L->ax[i], w->x + L->off[i], buf);
     return buf;
 }
 

@@ -36,7 +36,7 @@ int gx_work_reserve(struct gx_work *w, const struct gx_system *sys)
     gx_layout *L = &w->lay;
     if (w->cap < n) {
         if (GROW(L->off, n) || GROW(L->held, n) || GROW(L->stick_v, n) || GROW(L->stick_w, n) ||
-            GROW(L->ntr, n) || GROW(L->nro, n) || GROW(w->held, n) || GROW(w->q, q) || GROW(w->xs, 6 * n) ||
+            GROW(L->ntr, n) || GROW(L->nro, n) || GROW(L->ax, n) || GROW(w->held, n) || GROW(w->q, q) || GROW(w->xs, 6 * n) ||
             GROW(w->kind_v, n) || GROW(w->kind_w, n))
             return -1;
         /* sized by capacity when first needed (below): drop the old size */
@@ -72,7 +72,7 @@ void gx_work_free(struct gx_work *w)
 {
     if (!w) return;
     gx_layout *L = &w->lay;
-    free(L->off); free(L->held); free(L->stick_v); free(L->stick_w); free(L->ntr); free(L->nro); free(L->e); free(L->ed);
+    free(L->off); free(L->held); free(L->stick_v); free(L->stick_w); free(L->ntr); free(L->nro); free(L->ax); free(L->e); free(L->ed);
     gx_factor_free(&w->fac);
     free(w->held); free(w->x); free(w->b); free(w->r); free(w->hbuf);
     free(w->q); free(w->q_before); free(w->Pf); free(w->Qf);
