@@ -190,7 +190,6 @@ int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w, int che
 void gx_refine(const struct gx_system *sys, struct gx_work *w);
 void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const double *N);
 double gx_min_delta_z(const struct gx_system *sys, const struct gx_work *w, double *by_body);
-double gx_load_delta_z(const gx_load *ld, const double *xs, double *f0);
 double gx_carrier_delta_z(const struct gx_system *sys, const double *f0);
 void gx_friction_zero(const struct gx_system *sys, struct gx_work *w);
 const double *gx_row_wrench(const struct gx_work *w, size_t i, double *buf);

@@ -149,6 +149,20 @@ static inline void gx_push(const gx_load *ld, const double *w, double *qi, doubl
     for (int k = 0; k < 6; k++) f0[k] -= c[k];
 }
 
+/* ΔZ (2.2) of load i: ½ (a − q̈)ᵀ 𝓜 (a − q̈) with a the free motion friction
+   included, so a − q̈ is what the wrench of its rows alone accelerates; the
+   carrier takes −Ψᵀ(wrench) into f0. */
+static inline double gx_load_delta_z(const gx_load *ld, const double *xs, double *f0)
+{
+    double t[3], u[3], c[6];
+    v3_cross(t, ld->rho, xs);
+    v3_add(t, t, xs + 3);
+    m3_mul_v(u, ld->invI, t);
+    gx_psit(ld->r0, xs, c);
+    for (int k = 0; k < 6; k++) f0[k] -= c[k];
+    return 0.5 * (ld->inv_m * v3_dot(xs, xs) + v3_dot(t, u));
+}
+
 /* The carrier's acceleration: a0 + 𝓜_0⁻¹ f0. */
 static inline void gx_carrier_acc(const struct gx_system *sys, const double *f0, double *q0)
 {

@@ -3,7 +3,7 @@
    both frames, accelerations in own axes, least constraint body by body,
    diagnostics and warnings (response-format.md). */
 #include "internal.h"
-#include "vec3.h"
+#include "pole.h"
 
 #include <float.h>
 #include <stdio.h>

@@ -106,20 +106,6 @@ void gx_refine(const struct gx_system *sys, struct gx_work *w)
     }
 }
 
-/* ΔZ (2.2) of load i: ½ (a − q̈)ᵀ 𝓜 (a − q̈) with a the free motion friction
-   included, so a − q̈ is what the wrench of its rows alone accelerates; the
-   carrier takes −Ψᵀ(wrench) into f0. */
-double gx_load_delta_z(const gx_load *ld, const double *xs, double *f0)
-{
-    double t[3], u[3], c[6];
-    v3_cross(t, ld->rho, xs);
-    v3_add(t, t, xs + 3);
-    m3_mul_v(u, ld->invI, t);
-    gx_psit(ld->r0, xs, c);
-    for (int k = 0; k < 6; k++) f0[k] -= c[k];
-    return 0.5 * (ld->inv_m * v3_dot(xs, xs) + v3_dot(t, u));
-}
-
 double gx_carrier_delta_z(const struct gx_system *sys, const double *f0)
 {
     double u[3];
