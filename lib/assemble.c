@@ -16,17 +16,28 @@ static int is_axes(const double (*e)[3])
     return 1;
 }
 
-int gx_layout_build(gx_layout *L, const struct gx_system *sys, const unsigned char *held,
-                    const unsigned char *stick_v, const unsigned char *stick_w)
+/* Which joints are held and which friction channels stick: a layout's marks. */
+void gx_layout_marks(gx_layout *L, const struct gx_system *sys, const unsigned char *held,
+                     const unsigned char *stick_v, const unsigned char *stick_w)
 {
-    size_t r = 0;
-    for (size_t i = 0; i < sys->n; i++) {
-        const gx_load *ld = &sys->loads[i];
-        L->held[i] = held ? held[i] : 1;
-        L->stick_v[i] = L->held[i] && stick_v ? stick_v[i] : 0;
-        L->stick_w[i] = L->held[i] && stick_w ? stick_w[i] : 0;
-        L->off[i] = r;
-        if (!L->held[i]) { L->ntr[i] = L->nro[i] = L->ax[i] = 0; continue; }
+    size_t n = sys->n;
+    if (held) memcpy(L->held, held, n);
+    else memset(L->held, 1, n);
+    if (stick_v) for (size_t i = 0; i < n; i++) L->stick_v[i] = L->held[i] && stick_v[i];
+    else memset(L->stick_v, 0, n);
+    if (stick_w) for (size_t i = 0; i < n; i++) L->stick_w[i] = L->held[i] && stick_w[i];
+    else memset(L->stick_w, 0, n);
+    L->n_loads = n;
+}
+
+/* Load i's rows from row r on, by its marks; returns the next free row. The
+   structured factor calls it as it goes, so the layout costs no sweep of its own. */
+size_t gx_layout_load(gx_layout *L, const struct gx_system *sys, size_t i, size_t r)
+{
+    const gx_load *ld = &sys->loads[i];
+    L->off[i] = r;
+    if (!L->held[i]) { L->ntr[i] = L->nro[i] = L->ax[i] = 0; return r; }
+    {
         int nt = 0, nr = 0;
         if (ld->dual) {
             int a = 0, c = 0;
@@ -46,9 +57,16 @@ int gx_layout_build(gx_layout *L, const struct gx_system *sys, const unsigned ch
         L->nro[i] = (unsigned char)nr;
         L->ax[i] = (unsigned char)((nt == 3 && is_axes((const double (*)[3])(L->e + r)) ? GX_AX_V : 0) |
                                    (nr == 3 && is_axes((const double (*)[3])(L->e + r + nt)) ? GX_AX_W : 0));
-        r += (size_t)(nt + nr);
+        return r + (size_t)(nt + nr);
     }
-    L->n_loads = sys->n;
+}
+
+int gx_layout_build(gx_layout *L, const struct gx_system *sys, const unsigned char *held,
+                    const unsigned char *stick_v, const unsigned char *stick_w)
+{
+    gx_layout_marks(L, sys, held, stick_v, stick_w);
+    size_t r = 0;
+    for (size_t i = 0; i < sys->n; i++) r = gx_layout_load(L, sys, i, r);
     L->n_rows = r;
     return 0;
 }

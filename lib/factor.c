@@ -265,10 +265,10 @@ static inline void rhs_load(const gx_factor *F, size_t i, const gx_load *ld, con
     for (int k = 0; k < 6; k++) t[k] -= c[k];
 }
 
-/* One sweep: P_i, K, the bounds of the condition estimate and, when b is
-   given, the right-hand side without friction (the first solve of a layout). */
-static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *b,
-                             gx_error *err)
+/* One sweep: the layout's rows (its marks are set), P_i, K, the bounds of the
+   condition estimate and, when b is given, the right-hand side without
+   friction (the first solve of a layout). */
+static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layout *L, double *b, gx_error *err)
 {
     size_t cap = sys->n ? sys->n : 1;
     if (grow(&F->P, &F->cap_P, 36 * cap) || grow(&F->pb, &F->cap_pb, 6 * cap) ||
@@ -284,7 +284,9 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx
     gx_ps_init(&ks, 36);
     gx_ps_init(&ts, 6);
     double anorm = 0.0, dinv = 0.0;
+    size_t next = 0;
     for (size_t i = 0; i < sys->n; i++) {
+        next = gx_layout_load(L, sys, i, next);
         int n = lay_rows(L, i);
         if (!n) continue;
         const gx_load *ld = &sys->loads[i];
@@ -321,6 +323,8 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, const gx
         }
         gx_ps_next(&ks);
     }
+    L->n_rows = next;
+    F->n = next;
     gx_ps_total(&ks, F->K);
     gx_ps_total(&ts, F->t);
     for (int k = 0; k < 3; k++) F->K[7 * k] += sys->m0;
@@ -464,14 +468,24 @@ static int factor_dense(gx_factor *F, const struct gx_system *sys, const gx_layo
     return 0;
 }
 
-int gx_factor_build(gx_factor *F, const struct gx_system *sys, const gx_layout *L, gx_solver_kind kind,
-                    double *hbuf, double *b, gx_error *err)
+/* L has its marks (gx_layout_marks); the rows are laid out here. */
+int gx_factor_build(gx_factor *F, const struct gx_system *sys, gx_layout *L, gx_solver_kind kind, double *b,
+                    gx_error *err)
 {
     F->kind = kind;
-    F->n = L->n_rows;
     F->cond = 0;
     if (kind == GX_SOLVER_DENSE) {
-        if (factor_dense(F, sys, L, hbuf, err)) return -1;
+        size_t r = 0;
+        for (size_t i = 0; i < sys->n; i++) r = gx_layout_load(L, sys, i, r);
+        L->n_rows = F->n = r;
+        size_t need = 12 * r;
+        if (need > F->cap_hbuf) {
+            double *p = realloc(F->hbuf, (need ? need : 1) * sizeof *p);
+            if (!p) { gx_fail(err, GX_INTERNAL, "", "out of memory"); return -1; }
+            F->hbuf = p;
+            F->cap_hbuf = need;
+        }
+        if (factor_dense(F, sys, L, F->hbuf, err)) return -1;
         if (b) gx_rhs_rows(sys, L, sys->a0, NULL, NULL, b);
         return 0;
     }
@@ -560,5 +574,6 @@ void gx_factor_free(gx_factor *F)
     free(F->pg);
     free(F->ball);
     free(F->A);
+    free(F->hbuf);
     memset(F, 0, sizeof *F);
 }

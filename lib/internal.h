@@ -76,6 +76,8 @@ typedef struct gx_factor {
     double K[36], LK[36];       /* carrier's effective inertia and its factor */
     /* dense */
     double *A;                  /* n×n, row-major; lower triangle holds the factor */
+    double *hbuf;               /* H and 𝓜₀⁻¹Hᵀ while A is formed: 12 rows */
+    size_t cap_hbuf;
     double anorm, rcond, min_pivot, cond;
     double dinv_bound;          /* structured: max_i trace(D_i⁻¹) = max_i trace(P_i) */
     size_t cap_P, cap_pb, cap_pg, cap_ball, cap_A;
@@ -105,8 +107,6 @@ struct gx_work {
     gx_factor fac;
     unsigned char *held;
     double *x, *b, *r;          /* rows */
-    double *hbuf;               /* dense only: 12 rows */
-    size_t cap_hbuf;
     double *q, *q_before;       /* 6 (n+1) */
     double *xs;                 /* R, M of every joint at x (0 when not held), 6 n */
     gx_resid res;               /* of x */
@@ -153,6 +153,9 @@ int gx_sym_eig3(const double *A, double *ev);   /* eigenvalues ascending */
 /* assemble.c */
 int gx_layout_build(gx_layout *L, const struct gx_system *sys, const unsigned char *held,
                     const unsigned char *stick_v, const unsigned char *stick_w);
+void gx_layout_marks(gx_layout *L, const struct gx_system *sys, const unsigned char *held,
+                     const unsigned char *stick_v, const unsigned char *stick_w);
+size_t gx_layout_load(gx_layout *L, const struct gx_system *sys, size_t i, size_t r);
 void gx_apply(const struct gx_system *sys, const gx_layout *L, const double *x, const double *Pf,
               const double *Qf, double *q, double *xs);
 void gx_residual(const struct gx_system *sys, const gx_layout *L, const double *q, const double *x,
@@ -167,8 +170,8 @@ void gx_load_rows(const struct gx_system *sys, const gx_layout *L, size_t i, dou
 double gx_wdot(double inv_m, const double *invI, const double *u, const double *v);
 
 /* factor.c */
-int gx_factor_build(gx_factor *F, const struct gx_system *sys, const gx_layout *L, gx_solver_kind kind,
-                    double *hbuf, double *b, gx_error *err);
+int gx_factor_build(gx_factor *F, const struct gx_system *sys, gx_layout *L, gx_solver_kind kind, double *b,
+                    gx_error *err);
 void gx_factor_solve(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x);
 void gx_structured_rhs(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *a0,
                        const double *Pf, const double *Qf, double *b);

@@ -227,17 +227,7 @@ static void channels_init(const struct gx_system *sys, struct gx_work *w, int *a
 static int factor_layout(const struct gx_system *sys, struct gx_work *w, gx_error *err)
 {
     gx_layout *L = &w->lay;
-    gx_solver_kind kind = w->solver;
-    if (kind == GX_SOLVER_DENSE) {
-        size_t need = 12 * L->n_rows;
-        if (need > w->cap_hbuf) {
-            double *p = realloc(w->hbuf, need * sizeof *p);
-            if (!p) { gx_fail(err, GX_INTERNAL, "", "out of memory"); return -1; }
-            w->hbuf = p;
-            w->cap_hbuf = need;
-        }
-    }
-    if (gx_factor_build(&w->fac, sys, L, kind, w->hbuf, w->b, err)) return -1;
+    if (gx_factor_build(&w->fac, sys, L, w->solver, w->b, err)) return -1;
     w->rhs_ready = 1;
     w->have_zero = 0;
     w->cond = gx_condition_estimate(&w->fac, sys, L);
@@ -251,7 +241,7 @@ static int relayout(const struct gx_system *sys, struct gx_work *w, gx_error *er
         sv[i] = w->kind_v[i] == GX_CH_STUCK;
         sw[i] = w->kind_w[i] == GX_CH_STUCK;
     }
-    gx_layout_build(&w->lay, sys, w->held, sv, sw);
+    gx_layout_marks(&w->lay, sys, w->held, sv, sw);
     return factor_layout(sys, w, err);
 }
 
@@ -262,7 +252,7 @@ int gx_solve_config(const struct gx_system *sys, struct gx_work *w, const unsign
     cr->converged = 1;
     cr->method = sys->opt.friction_method;
     if (held != w->held) memcpy(w->held, held, sys->n);
-    gx_layout_build(&w->lay, sys, w->held, NULL, NULL);
+    gx_layout_marks(&w->lay, sys, w->held, NULL, NULL);
     if (factor_layout(sys, w, err)) return -1;
     gx_friction_zero(sys, w);
     gx_solve_at_friction(sys, w, 1);

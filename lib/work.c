@@ -74,7 +74,7 @@ void gx_work_free(struct gx_work *w)
     gx_layout *L = &w->lay;
     free(L->off); free(L->held); free(L->stick_v); free(L->stick_w); free(L->ntr); free(L->nro); free(L->ax); free(L->e); free(L->ed);
     gx_factor_free(&w->fac);
-    free(w->held); free(w->x); free(w->b); free(w->r); free(w->hbuf);
+    free(w->held); free(w->x); free(w->b); free(w->r);
     free(w->q); free(w->q_before); free(w->Pf); free(w->Qf);
     free(w->dir_v); free(w->dir_w); free(w->kind_v); free(w->kind_w); free(w->N);
     free(w->xs); free(w->xs_prev); free(w->aa); free(w->fidx); free(w->iters); free(w->hist);
