@@ -9,10 +9,10 @@
 
 /* A load as the solver sees it: everything in carrier coordinates. */
 typedef struct gx_load {
-    /* hot: read by every pass over the loads (factor, rhs, back pass, residual) */
+    /* hot, in the order the sweeps read them: the back pass the first three
+       cache lines, the residual lines 1-3, the report these and C */
     double inv_m, m;
     double invI[9];             /* inverse inertia, carrier coordinates */
-    double I[9];                /* inertia, carrier coordinates */
     double rho[3];              /* pole from the load's centre of mass */
     double r0[3];               /* pole from the carrier's centre of mass */
     double a_lin[3], a_ang[3];  /* free accelerations, no friction */
@@ -22,9 +22,10 @@ typedef struct gx_load {
     int has_friction;
     int dual;                   /* Bv or Bw not orthonormal: the layout carries dual rows */
     gx_joint_type type;
+    double C[9];                /* carrier -> load */
+    double I[9];                /* inertia, carrier coordinates: the factor's */
     double Fv[9], Fw[9];        /* the free directions: the factor's */
     /* warm: layout, reports, energies */
-    double C[9];                /* carrier -> load */
     double w[3];                /* absolute angular velocity */
     double vrel[3];             /* relative velocity of the pole */
     double wrel[3];             /* relative angular velocity, C_iᵀω_i − ω_0 */
