@@ -80,9 +80,11 @@ static void vec(out *o, const double *v, int n)
 
 static void integer(out *o, long v)
 {
-    char t[24];
-    int n = snprintf(t, sizeof t, "%ld", v);
-    put(o, t, (size_t)n);
+    char t[24], *p = t + sizeof t;
+    unsigned long u = v < 0 ? 0ul - (unsigned long)v : (unsigned long)v;
+    do { *--p = (char)('0' + u % 10); u /= 10; } while (u);
+    if (v < 0) *--p = '-';
+    put(o, p, (size_t)(t + sizeof t - p));
 }
 
 static void boolean(out *o, int v)
