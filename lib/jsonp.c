@@ -444,7 +444,13 @@ static const uchar *parse_string(jp_parser *P, const uchar *q, const char **out,
         while (end - p >= 8) {
             uint64_t x;
             memcpy(&x, p, 8);
-            if (str_special(x)) break;
+            uint64_t sp = str_special(x);
+            if (sp) {
+#if !(defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__)
+                p += __builtin_ctzll(sp) >> 3;   /* the lowest flag is exact */
+#endif
+                break;
+            }
             p += 8;
         }
         while (p < end && (byte_class[*p] & C_PLAIN)) p++;
@@ -798,10 +804,35 @@ static int dup_check(jp_parser *P, jp_frame *f, const char *key, uint32_t len)
 
 /* ---------------------------------------------------------------- parser */
 
+/* Index of the first nonzero byte of x (x != 0) in memory order. */
+static inline int first_nonzero_byte(uint64_t x)
+{
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+    return __builtin_clzll(x) >> 3;
+#else
+    return __builtin_ctzll(x) >> 3;
+#endif
+}
+
+/* Every token starts above ' ', so most calls end at the first test; after a
+   whitespace byte (a newline, say), a run of spaces (indentation) is
+   skipped 8 bytes at a time. */
 static inline const uchar *skip_ws(const uchar *p, const uchar *end)
 {
-    while (p < end && (byte_class[*p] & C_WS)) p++;
-    return p;
+    for (;;) {
+        if (p == end || *p > ' ' || !(byte_class[*p] & C_WS)) return p;
+        p++;
+        while (end - p >= 8) {
+            uint64_t x;
+            memcpy(&x, p, 8);
+            x ^= ONES * ' ';
+            if (x) {
+                p += first_nonzero_byte(x);
+                break;
+            }
+            p += 8;
+        }
+    }
 }
 
 static void parser_release(jp_parser *P)
@@ -1065,27 +1096,6 @@ void jp_free(jp_doc *d)
     if (!d) return;
     jp_allocator al = d->al;
     blocks_free(&al, d->blocks);
-}
-
-const jp_value *jp_getn(const jp_value *obj, const char *key, size_t key_len)
-{
-    if (!obj || obj->type != JP_OBJECT || !key) return NULL;
-    for (uint32_t i = 0; i < obj->n; i++) {
-        const jp_member *m = &obj->u.members[i];
-        if (m->key_len == key_len && memcmp(m->key, key, key_len) == 0) return &m->value;
-    }
-    return NULL;
-}
-
-const jp_value *jp_get(const jp_value *obj, const char *key)
-{
-    return key ? jp_getn(obj, key, strlen(key)) : NULL;
-}
-
-const jp_value *jp_at(const jp_value *arr, size_t i)
-{
-    if (!arr || arr->type != JP_ARRAY || i >= arr->n) return NULL;
-    return &arr->u.items[i];
 }
 
 /* 10^e for e in [POW10_MIN, POW10_MAX]: the 128 bits after the leading one

@@ -32,6 +32,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #define JP_MAX_DEPTH 2048
 
@@ -71,12 +72,30 @@ jp_doc *jp_parse(const char *buf, size_t len, jp_error *err);
 const jp_value *jp_root(const jp_doc *d);
 void jp_free(jp_doc *d);
 
-/* Member value or NULL (obj may be NULL or not an object). Linear search. */
-const jp_value *jp_get(const jp_value *obj, const char *key);
-/* The same for a key of key_len bytes (need not be NUL-terminated). */
-const jp_value *jp_getn(const jp_value *obj, const char *key, size_t key_len);
+/* Member value or NULL for a key of key_len bytes (need not be
+   NUL-terminated); obj may be NULL or not an object. Linear search. Inline:
+   with a literal key, the length and the comparison fold into a few
+   instructions per member. */
+static inline const jp_value *jp_getn(const jp_value *obj, const char *key, size_t key_len)
+{
+    if (!obj || obj->type != JP_OBJECT || !key) return NULL;
+    for (uint32_t i = 0; i < obj->n; i++) {
+        const jp_member *m = &obj->u.members[i];
+        if (m->key_len == key_len && memcmp(m->key, key, key_len) == 0) return &m->value;
+    }
+    return NULL;
+}
+/* The same for a NUL-terminated key. */
+static inline const jp_value *jp_get(const jp_value *obj, const char *key)
+{
+    return key ? jp_getn(obj, key, strlen(key)) : NULL;
+}
 /* Item or NULL (arr may be NULL or not an array). */
-const jp_value *jp_at(const jp_value *arr, size_t i);
+static inline const jp_value *jp_at(const jp_value *arr, size_t i)
+{
+    if (!arr || arr->type != JP_ARRAY || i >= arr->n) return NULL;
+    return &arr->u.items[i];
+}
 
 /* ------------------------------------------------------------ extensions */
 
