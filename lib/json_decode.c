@@ -22,51 +22,77 @@ static inline size_t count(const jp_value *v) { return v ? v->n : 0; }
 static inline double number(const jp_value *v) { return v->u.num; }
 static inline const char *text(const jp_value *v) { return v->u.str; }
 
+/* Where the decoder is, as a path of keys and indices: pushed and popped on
+   every field, written out as a JSON pointer only when something fails. */
+#define PATH_MAX_DEPTH 32
+
 typedef struct dec {
     gx_error *err;
-    char ptr[GX_POINTER_MAX];
-    size_t len;
+    struct step { const char *key; size_t index; } path[PATH_MAX_DEPTH];   /* key NULL: index */
+    size_t depth;
+    char ptr[GX_POINTER_MAX];   /* rendered by render() */
 } dec;
 
-/* Pointer building: push a key or index, pop back to a saved length. */
+
+static void dec_init(dec *d, gx_error *err)
+{
+    d->err = err;
+    d->depth = 0;
+}
+
 static size_t push_key(dec *d, const char *key)
 {
-    size_t saved = d->len;
-    char *p = d->ptr + d->len;
-    size_t room = sizeof d->ptr - d->len;
-    if (room > 1) { *p++ = '/'; room--; }
-    for (; *key && room > 2; key++) {
-        if (*key == '~' || *key == '/') { *p++ = '~'; *p++ = *key == '~' ? '0' : '1'; room -= 2; }
-        else { *p++ = *key; room--; }
-    }
-    *p = '\0';
-    d->len = (size_t)(p - d->ptr);
+    size_t saved = d->depth;
+    if (d->depth < PATH_MAX_DEPTH) d->path[d->depth] = (struct step){key, 0};
+    d->depth++;
     return saved;
 }
 
-/* Indices are written by hand: every vector element pushes one. */
 static size_t push_index(dec *d, size_t i)
 {
-    size_t saved = d->len;
-    char tmp[24];
-    int n = 0;
-    do { tmp[n++] = (char)('0' + i % 10); i /= 10; } while (i);
-    if (d->len + (size_t)n + 2 > sizeof d->ptr) return saved;
-    d->ptr[d->len++] = '/';
-    while (n) d->ptr[d->len++] = tmp[--n];
-    d->ptr[d->len] = '\0';
+    size_t saved = d->depth;
+    if (d->depth < PATH_MAX_DEPTH) d->path[d->depth] = (struct step){NULL, i};
+    d->depth++;
     return saved;
 }
 
-static void pop(dec *d, size_t saved)
+static void pop(dec *d, size_t saved) { d->depth = saved; }
+
+/* The path as a JSON pointer (RFC 6901: '~' as "~0", '/' as "~1"), cut at
+   GX_POINTER_MAX: a key is cut off where the room ends, an index that does not
+   fit is left out. */
+static const char *render(dec *d)
 {
-    d->len = saved;
-    d->ptr[saved] = '\0';
+    size_t len = 0, n = d->depth < PATH_MAX_DEPTH ? d->depth : PATH_MAX_DEPTH;
+    for (size_t k = 0; k < n; k++) {
+        const char *key = d->path[k].key;
+        if (key) {
+            char *p = d->ptr + len;
+            size_t room = sizeof d->ptr - len;
+            if (room > 1) { *p++ = '/'; room--; }
+            for (; *key && room > 2; key++) {
+                if (*key == '~' || *key == '/') { *p++ = '~'; *p++ = *key == '~' ? '0' : '1'; room -= 2; }
+                else { *p++ = *key; room--; }
+            }
+            len = (size_t)(p - d->ptr);
+        } else {
+            char tmp[24];
+            int m = 0;
+            size_t i = d->path[k].index;
+            do { tmp[m++] = (char)('0' + i % 10); i /= 10; } while (i);
+            if (len + (size_t)m + 2 > sizeof d->ptr) continue;
+            d->ptr[len++] = '/';
+            while (m) d->ptr[len++] = tmp[--m];
+        }
+    }
+    d->ptr[len] = '\0';
+    return d->ptr;
 }
 
 static int fail(dec *d, const char *what)
 {
-    gx_fail(d->err, GX_INVALID_REQUEST, d->ptr, "%s: %s", d->ptr[0] ? d->ptr : "(document)", what);
+    const char *ptr = render(d);
+    gx_fail(d->err, GX_INVALID_REQUEST, ptr, "%s: %s", ptr[0] ? ptr : "(document)", what);
     return -1;
 }
 
@@ -77,7 +103,7 @@ static int only_keys(dec *d, const jp_value *obj, const char *const *keys)
         const char *k = obj->u.members[m].key;
         int ok = 0;
         for (const char *const *p = keys; *p; p++)
-            if (!strcmp(*p, k)) { ok = 1; break; }
+            if ((*p)[0] == k[0] && !strcmp(*p, k)) { ok = 1; break; }
         if (!ok) {
             size_t s = push_key(d, k);
             fail(d, "unknown field");
@@ -124,7 +150,7 @@ static int get_mat3(dec *d, const jp_value *v, double (*m)[3])
 /* Field helpers: look up key, push it, run, pop. */
 #define FIELD(d, obj, key, var) const jp_value *var = jp_get(obj, key)
 
-static int opt_vec(dec *d, const jp_value *obj, const char *key, double *out, int *present)
+static inline int opt_vec(dec *d, const jp_value *obj, const char *key, double *out, int *present)
 {
     FIELD(d, obj, key, v);
     if (present) *present = v != NULL;
@@ -135,7 +161,7 @@ static int opt_vec(dec *d, const jp_value *obj, const char *key, double *out, in
     return rc;
 }
 
-static int need(dec *d, const jp_value *obj, const char *key, const jp_value **out)
+static inline int need(dec *d, const jp_value *obj, const char *key, const jp_value **out)
 {
     *out = jp_get(obj, key);
     if (*out) return 0;
@@ -436,7 +462,7 @@ static int decode_def(dec *d, const jp_value *root, const gx_limits *lim, gx_sys
     size_t n = count(x);
     if (n == 0) return fail(d, "must hold at least one load");
     if (lim && lim->max_loads && n > lim->max_loads) {
-        gx_fail(d->err, GX_TOO_LARGE, d->ptr, "/loads: %zu loads is more than the limit of %zu", n, lim->max_loads);
+        gx_fail(d->err, GX_TOO_LARGE, render(d), "/loads: %zu loads is more than the limit of %zu", n, lim->max_loads);
         return -1;
     }
     def->loads = malloc(n * sizeof *def->loads);
@@ -459,7 +485,8 @@ static int decode_def(dec *d, const jp_value *root, const gx_limits *lim, gx_sys
 
 static gx_system *decode_tree(const jp_value *root, const gx_limits *lim, gx_error *err)
 {
-    dec d = {err, "", 0};
+    dec d;
+    dec_init(&d, err);
     gx_system_def def;
     gx_system_def_init(&def);
     const char **names = NULL;
@@ -507,7 +534,8 @@ gx_batch *gx_batch_parse(const char *json, size_t len, gx_error *err)
     gx_error_clear(err);
     jp_doc *doc = parse(json, len, err);
     if (!doc) return NULL;
-    dec d = {err, "", 0};
+    dec d;
+    dec_init(&d, err);
     static const char *const keys[] = {"cases", NULL};
     const jp_value *root = jp_root(doc), *cases = NULL;
     if (get_object(&d, root, keys) || need(&d, root, "cases", &cases)) { jp_free(doc); return NULL; }
