@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdlib.h>
+#include <time.h>
 
 #include "metrics.h"
 
@@ -30,6 +31,7 @@ struct gxd_job {
     pthread_mutex_t lock;          /* done, wake, arg */
     pthread_cond_t done_cond;
     int done;
+    uint64_t submitted_ns, done_ns;
     void (*wake)(void *);
     void *arg;
 };
@@ -44,6 +46,13 @@ struct gxd_pool {
     unsigned n_threads;
     pthread_t *threads;
 };
+
+static uint64_t now_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
 
 /* ---------------------------------------------------------------- workers */
 
@@ -104,6 +113,7 @@ static void finish(gxd_job *j)
 {
     pthread_mutex_lock(&j->lock);
     j->done = 1;
+    j->done_ns = now_ns();
     void (*wake)(void *) = j->wake;
     void *arg = j->arg;
     pthread_cond_broadcast(&j->done_cond);
@@ -208,6 +218,7 @@ gxd_job *gxd_job_submit(gxd_pool *p, gx_batch *b, const gx_limits *lim, int *ove
         return NULL;
     if (j->n_chunks == 0)
         return j;
+    j->submitted_ns = now_ns();
     pthread_mutex_lock(&p->lock);
     int full = p->depth >= p->cap || p->stop;
     if (!full) {
@@ -254,6 +265,7 @@ void gxd_job_wait(gxd_job *j)
 void gxd_job_stats_get(const gxd_job *j, gxd_job_stats *st)
 {
     *st = (gxd_job_stats){0};
+    st->solve_ns = j->done_ns > j->submitted_ns ? j->done_ns - j->submitted_ns : 0;
     for (size_t k = 0; k < j->n_chunks; k++) {
         const chunk *c = &j->chunks[k];
         st->cases += c->hi - c->lo;
@@ -278,6 +290,33 @@ int gxd_job_write(const gxd_job *j, gx_buf *out)
             return -1;
     }
     return gx_buf_append(out, close, sizeof close - 1);
+}
+
+size_t gxd_job_piece_count(const gxd_job *j) { return 2 * j->n_chunks + 1; }
+
+size_t gxd_job_pieces(const gxd_job *j, gxd_piece *out, size_t *total)
+{
+    static const char open[] = "{\"results\":[", close[] = "]}";
+    size_t n = 0, sum = 0;
+    out[n++] = (gxd_piece){open, sizeof open - 1};
+    for (size_t k = 0; k < j->n_chunks; k++) {
+        const gx_buf *c = &j->chunks[k].out;
+        if (k > 0)
+            out[n++] = (gxd_piece){",", 1};
+        if (c->len)
+            out[n++] = (gxd_piece){c->data, c->len};
+    }
+    out[n++] = (gxd_piece){close, sizeof close - 1};
+    for (size_t k = 0; k < n; k++)
+        sum += out[k].len;
+    *total = sum;
+    return n;
+}
+
+void gxd_job_drop_batch(gxd_job *j)
+{
+    gx_batch_free(j->batch);
+    j->batch = NULL;
 }
 
 void gxd_job_free(gxd_job *j)

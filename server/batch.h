@@ -38,12 +38,26 @@ typedef struct gxd_job_stats {
     size_t cases, ok;            /* ok: HTTP 200 items */
     size_t loads;
     long friction_iterations;
+    uint64_t solve_ns;           /* from submission to the last chunk's end */
     int cancelled;               /* some case was skipped by gxd_pool_cancel */
     int out_of_memory;
 } gxd_job_stats;
 
 /* After done: {"results":[...]} appended to out. 0 ok, -1 out of memory. */
 int gxd_job_write(const gxd_job *j, gx_buf *out);
+
+/* After done, the same text without a copy: pieces that point into the job
+   (and at constants), to be sent in order while the job lives. At most
+   gxd_job_piece_count(j) of them are written to out; returns how many, and
+   their total length in *total. */
+typedef struct gxd_piece {
+    const char *data;
+    size_t len;
+} gxd_piece;
+size_t gxd_job_piece_count(const gxd_job *j);
+size_t gxd_job_pieces(const gxd_job *j, gxd_piece *out, size_t *total);
+/* After done: free the batch document (the results no longer need it). */
+void gxd_job_drop_batch(gxd_job *j);
 void gxd_job_stats_get(const gxd_job *j, gxd_job_stats *st);
 void gxd_job_free(gxd_job *j);
 

@@ -75,14 +75,9 @@ static uint64_t now_ns(void)
 
 /* ---------------------------------------------------------------- responses */
 
-static struct MHD_Response *make_response(const char *body, size_t len, const char *type,
-                                          const char *allow, const char *retry_after, int close)
+static struct MHD_Response *add_headers(struct MHD_Response *r, const char *type, const char *allow,
+                                        const char *retry_after, int close)
 {
-    /* PERSISTENT: MHD sends from our memory, which outlives the response (the
-       fixed bodies live until exit, a connection's buffer until the request
-       completes). */
-    struct MHD_Response *r =
-        MHD_create_response_from_buffer(len, (void *)(uintptr_t)body, MHD_RESPMEM_PERSISTENT);
     if (!r)
         return NULL;
     int ok = MHD_add_response_header(r, MHD_HTTP_HEADER_CONTENT_TYPE, type) == MHD_YES;
@@ -97,6 +92,45 @@ static struct MHD_Response *make_response(const char *body, size_t len, const ch
         return NULL;
     }
     return r;
+}
+
+static struct MHD_Response *make_response(const char *body, size_t len, const char *type,
+                                          const char *allow, const char *retry_after, int close)
+{
+    /* PERSISTENT: MHD sends from our memory, which outlives the response (the
+       fixed bodies live until exit, a connection's buffer until the request
+       completes). */
+    struct MHD_Response *r =
+        MHD_create_response_from_buffer(len, (void *)(uintptr_t)body, MHD_RESPMEM_PERSISTENT);
+    return add_headers(r, type, allow, retry_after, close);
+}
+
+static void free_job(void *job) { gxd_job_free(job); }
+
+/* A batch's results straight from the job's chunk buffers (no copy of tens
+   of MiB into one): the response owns the job and frees it when MHD is done
+   with it. NULL on failure, the job freed. */
+static struct MHD_Response *make_pieces_response(gxd_job *job, const char *type, int close,
+                                                 uint64_t *bytes)
+{
+    size_t cap = gxd_job_piece_count(job), total;
+    gxd_piece *pieces = malloc(cap * sizeof *pieces);
+    struct MHD_IoVec *iov = malloc(cap * sizeof *iov);
+    struct MHD_Response *r = NULL;
+    if (pieces && iov) {
+        size_t n = gxd_job_pieces(job, pieces, &total);
+        for (size_t k = 0; k < n; k++)
+            iov[k] = (struct MHD_IoVec){pieces[k].data, pieces[k].len};
+        r = MHD_create_response_from_iovec(iov, (unsigned)n, free_job, job);   /* iov is copied */
+        *bytes = total;
+    }
+    free(pieces);
+    free(iov);
+    if (!r) {
+        gxd_job_free(job);
+        return NULL;
+    }
+    return add_headers(r, type, NULL, NULL, close);   /* a failure here frees the job too */
 }
 
 /* The fixed replies are made once and queued on any number of connections. */
@@ -119,12 +153,17 @@ static enum MHD_Result send_reply(conn *c)
     const gxd_fixed_reply *f = gxd_fixed_get(c->rp.fixed);
     int draining = atomic_load_explicit(&g_draining, memory_order_relaxed);
     struct MHD_Response *r;
-    int own = 1;
+    int own = 1, pieces = c->rp.pieces != NULL;
+    uint64_t pieces_bytes = 0;
     if (f && !draining) {
         r = c->http->fixed[c->rp.fixed];
         own = 0;
     } else if (f) {
         r = make_response(f->body, f->len, f->content_type, f->allow, f->retry_after, 1);
+    } else if (c->rp.pieces) {
+        gxd_job *job = c->rp.pieces;
+        c->rp.pieces = NULL;                 /* the response owns it now */
+        r = make_pieces_response(job, c->rp.content_type, draining, &pieces_bytes);
     } else {
         r = make_response(c->out.data, c->out.len, c->rp.content_type, NULL, NULL, draining);
     }
@@ -136,7 +175,7 @@ static enum MHD_Result send_reply(conn *c)
     if (ret == MHD_YES)
         atomic_fetch_add(&g_replying, 1);
     c->queued = ret == MHD_YES;
-    c->bytes_out = strcmp(c->method, "HEAD") == 0 ? 0 : f ? f->len : c->out.len;
+    c->bytes_out = strcmp(c->method, "HEAD") == 0 ? 0 : f ? f->len : pieces ? pieces_bytes : c->out.len;
     return ret;
 }
 
@@ -251,7 +290,7 @@ static enum MHD_Result body_done(conn *c, const char *url, const char *method)
     if (gxd_route_body(&rq, &c->rp) == GXD_PENDING) {
         if (gxd_job_park(c->rp.job, park, wake, c) == 0)
             return MHD_YES;
-        gxd_route_finish(&c->rp);
+        gxd_route_finish_in_place(&c->rp);
     }
     return send_reply(c);
 }
@@ -275,7 +314,7 @@ static enum MHD_Result on_access(void *cls, struct MHD_Connection *mc, const cha
     if (c->ready)
         return send_reply(c);
     if (c->rp.job) {                      /* resumed: the batch is done */
-        gxd_route_finish(&c->rp);
+        gxd_route_finish_in_place(&c->rp);
         enum MHD_Result ret = send_reply(c);
         /* Only now: a drain waiting for parked == 0, then replying == 0, must
            not slip between the two. */
@@ -299,6 +338,11 @@ static void log_request(const conn *c, uint64_t duration, enum MHD_RequestTermin
     gxd_line_uint(&l, "bytes_out", c->bytes_out);
     gxd_line_uint(&l, "loads", c->rp.loads);
     gxd_line_int(&l, "friction_iterations", c->rp.friction_iterations);
+    if (c->rp.endpoint == GXD_EP_BATCH && c->rp.solve_ns) {   /* where a batch's time went */
+        gxd_line_ms(&l, "parse_ms", c->rp.parse_ns);
+        gxd_line_ms(&l, "solve_ms", c->rp.solve_ns);
+        gxd_line_ms(&l, "write_ms", c->rp.write_ns);
+    }
     if (toe != MHD_REQUEST_TERMINATED_COMPLETED_OK)
         gxd_line_str(&l, "ended", (unsigned)toe < 6 ? TOE[toe] : "other");
     gxd_line_end(&l);
@@ -321,6 +365,8 @@ static void on_completed(void *cls, struct MHD_Connection *mc, void **req_cls,
         return;
     *req_cls = NULL;
     gxd_route_abandon(&c->rp);            /* no-op unless a batch lost its client */
+    gxd_job_free(c->rp.pieces);           /* NULL unless a reply was never queued */
+    c->rp.pieces = NULL;
     uint64_t duration = now_ns() - c->t0;
     gxd_metrics_request(c->rp.endpoint, c->queued ? c->rp.status : 0, duration, c->bytes_in,
                         c->bytes_out);

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <strings.h>
+#include <time.h>
 
 #include "embed.h"
 
@@ -16,6 +17,13 @@ static const char CSS_TYPE[] = "text/css; charset=utf-8";
 static gxd_routes_config g_cfg;
 static gxd_fixed_reply g_fixed[GXD_FIXED_COUNT];
 static gx_buf g_fixed_bodies[GXD_FIXED_COUNT];   /* the error bodies built at init */
+
+static uint64_t now_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
 
 /* ---------------------------------------------------------------- fixed replies */
 
@@ -188,7 +196,9 @@ static gxd_step batch(const gxd_request *rq, gxd_reply *rp)
     size_t before = rp->out->len;
     gx_error err;
     gx_error_clear(&err);
+    uint64_t t0 = now_ns();
     gx_batch *b = gx_batch_parse(rq->body, rq->body_len, &err);
+    rp->parse_ns = now_ns() - t0;
     if (!b) {
         if (err.code == GX_OK || gx_encode_error(&err, -1, 0, rp->out) != 0)
             return fixed(rp, GXD_FIXED_INTERNAL);
@@ -310,22 +320,37 @@ gxd_step gxd_route_body(const gxd_request *rq, gxd_reply *rp)
     return r->handler(rq, rp);
 }
 
-void gxd_route_finish(gxd_reply *rp)
+static void finish(gxd_reply *rp, int in_place)
 {
     gxd_job_stats st;
     gxd_job_stats_get(rp->job, &st);
     rp->loads = st.loads;
     rp->friction_iterations = st.friction_iterations;
+    rp->solve_ns = st.solve_ns;
     size_t before = rp->out->len;
-    if (st.cancelled)
+    uint64_t t0 = now_ns();
+    if (st.cancelled) {
         fixed(rp, GXD_FIXED_SHUTTING_DOWN);
-    else if (st.out_of_memory || gxd_job_write(rp->job, rp->out) != 0)
+    } else if (st.out_of_memory) {
         fixed(rp, GXD_FIXED_INTERNAL);
-    else
+    } else if (in_place) {
+        gxd_job_drop_batch(rp->job);
+        rp->pieces = rp->job;
+        rp->job = NULL;
+        rp->status = 200;
+    } else if (gxd_job_write(rp->job, rp->out) != 0) {
+        fixed(rp, GXD_FIXED_INTERNAL);
+    } else {
         dynamic(rp, 200, before);
+    }
+    rp->write_ns = now_ns() - t0;
     gxd_job_free(rp->job);
     rp->job = NULL;
 }
+
+void gxd_route_finish(gxd_reply *rp) { finish(rp, 0); }
+
+void gxd_route_finish_in_place(gxd_reply *rp) { finish(rp, 1); }
 
 void gxd_route_abandon(gxd_reply *rp)
 {

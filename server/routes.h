@@ -75,6 +75,9 @@ typedef struct gxd_reply {
     size_t loads;                 /* for the log line */
     long friction_iterations;
     gxd_job *job;                 /* GXD_PENDING: the batch being solved */
+    gxd_job *pieces;              /* not NULL: the body is this done job's results, to be
+                                     sent in place (gxd_job_pieces); the transport frees it */
+    uint64_t parse_ns, solve_ns, write_ns;   /* a batch's phases, for the log line */
 } gxd_reply;
 
 typedef enum gxd_step { GXD_REPLY, GXD_NEED_BODY, GXD_PENDING } gxd_step;
@@ -95,6 +98,9 @@ gxd_step gxd_route_head(const gxd_request *rq, gxd_reply *rp);
 gxd_step gxd_route_body(const gxd_request *rq, gxd_reply *rp);
 /* The job of a GXD_PENDING reply is done: write its results, free it. */
 void gxd_route_finish(gxd_reply *rp);
+/* The same, but a successful job is handed over in rp->pieces instead of being
+   copied into rp->out (errors still go to fixed replies). */
+void gxd_route_finish_in_place(gxd_reply *rp);
 /* A pending reply dropped unanswered (connection gone): free its job. */
 void gxd_route_abandon(gxd_reply *rp);
 
