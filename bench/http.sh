@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Daemon throughput on loopback, one run: wrk against /v1/solve (the
 # Soyuz-like example) and /healthz, then a batch of 10,000 Soyuz-like cases.
-# Usage: bench/http.sh [path/to/gaussrxd]   (DURATION, CONNECTIONS, THREADS override)
+# Usage: bench/http.sh [path/to/gaussrxd]   (DURATION, CONNECTIONS, THREADS override;
+# DAEMON_ARGS are passed on to the daemon; CASES=0 skips the batch)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DAEMON=${1:-build/gaussrxd}
@@ -12,7 +13,8 @@ CASES=${CASES:-10000}
 command -v wrk >/dev/null || { echo "bench/http.sh: wrk is not installed (make deps)" >&2; exit 1; }
 tmp=$(mktemp -d)
 log=$tmp/daemon.log
-"$DAEMON" --port 0 --log-format none --max-connections 4096 2>"$log" &
+# shellcheck disable=SC2086
+"$DAEMON" --port 0 --log-format none --max-connections 4096 ${DAEMON_ARGS:-} 2>"$log" &
 pid=$!
 trap 'kill $pid 2>/dev/null; wait $pid 2>/dev/null; rm -rf "$tmp"' EXIT
 port=""
@@ -50,6 +52,7 @@ t = sys.argv[1]
 h = float(open(t + "/healthz.rps").read()); s = float(open(t + "/solve.rps").read())
 print("solve/healthz throughput ratio: %.2f" % (s / h))
 PY
+[ "$CASES" -gt 0 ] || exit 0
 python3 - "$CASES" "$tmp/batch.json" <<'PY'
 import json, sys
 n, out = int(sys.argv[1]), sys.argv[2]
