@@ -2,6 +2,7 @@
 
 #include <pthread.h>
 #include <stdatomic.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <time.h>
 
@@ -99,6 +100,13 @@ static void run_chunk(gxd_job *j, chunk *c, gx_solution *scratch)
         if (c->out.len == before) {        /* not even an error item could be written */
             c->out_of_memory = 1;
             break;
+        }
+        if (i == c->lo && c->hi - c->lo > 1) {
+            /* room for the rest at the first item's size and an eighth more:
+               a chunk's buffer is not grown by doubling copies */
+            size_t item = c->out.len - before + 1, rest = c->hi - c->lo - 1;
+            if (item < SIZE_MAX / 2 / rest)
+                (void)gx_buf_reserve(&c->out, rest * (item + item / 8));   /* a hint: may fail */
         }
         c->ok += status == 200;
         c->loads += st.n_loads;

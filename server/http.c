@@ -40,6 +40,7 @@ typedef struct conn {
     int queued;                    /* a reply was queued */
     int too_large;                 /* body past max_body: kept no more */
     uint64_t bytes_in, bytes_out;
+    long long declared;            /* Content-Length, -1 if none */
     char method[16];
     char path[256];                /* for the log line; cut if longer */
 } conn;
@@ -229,6 +230,7 @@ static enum MHD_Result begin(struct MHD_Connection *mc, const char *url, const c
         .content_type = MHD_lookup_connection_value(mc, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_TYPE),
         .content_length = declared_length(mc),
     };
+    c->declared = rq.content_length;
     if (c->shed) {
         c->rp.fixed = GXD_FIXED_BUSY_CONNECTIONS;
         c->rp.status = gxd_fixed_get(c->rp.fixed)->status;
@@ -253,7 +255,11 @@ static enum MHD_Result take_body(conn *c, const char *data, size_t n)
         c->too_large = 1;
     if (c->too_large)
         return c->bytes_in > 2 * max + DRAIN_MIN ? MHD_NO : MHD_YES;
-    if (gx_buf_reserve(&c->body, n + 1) != 0)
+    /* the declared length at once: no doubling copies of a large body */
+    size_t want = n + 1;
+    if (c->body.len == 0 && c->declared > 0 && (uint64_t)c->declared <= max && (size_t)c->declared >= n)
+        want = (size_t)c->declared + 1;
+    if (gx_buf_reserve(&c->body, want) != 0)
         return MHD_NO;
     memcpy(c->body.data + c->body.len, data, n);
     c->body.len += n;
