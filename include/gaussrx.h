@@ -308,6 +308,9 @@ gx_system *gx_decode(const char *json, size_t len, const gx_limits *lim, gx_erro
    concurrently from several threads (distinct or not). */
 typedef struct gx_batch gx_batch;
 gx_batch *gx_batch_parse(const char *json, size_t len, gx_error *err);
+/* The same, a large batch (1 MiB and more) parsed on up to threads threads
+   (this one included): the same cases, the same errors. */
+gx_batch *gx_batch_parse_threads(const char *json, size_t len, unsigned threads, gx_error *err);
 size_t gx_batch_count(const gx_batch *b);
 gx_system *gx_batch_decode_case(const gx_batch *b, size_t i, const gx_limits *lim, gx_error *err);
 void gx_batch_free(gx_batch *b);

@@ -6,6 +6,7 @@
 
 #include "jsonp.h"
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -522,53 +523,234 @@ gx_system *gx_decode(const char *json, size_t len, const gx_limits *lim, gx_erro
     return sys;
 }
 
+/* ---------------------------------------------------------------- batches
+ *
+ * A large batch is parsed in slices on several threads: the text between
+ * "[" and "]" of {"cases": [...]} is cut at commas that look like they part
+ * two cases, and each slice is parsed as the inside of an array
+ * (jp_parse_items). The cut points are guesses, but the result does not rest
+ * on them: a slice that parses from a true case boundary to the end as whole
+ * values separated by commas ends at a true boundary too, so when every slice
+ * parses, the document is {"cases": [slice, slice, ...]}, well-formed, with
+ * exactly these cases. When any slice fails, or the document is not plainly
+ * {"cases": [...]}, the whole document is parsed in one piece as before, and
+ * its first error (message, line, column) is the one reported. */
+
+#define SLICES_MAX 16
+#define PARALLEL_MIN_BYTES ((size_t)1 << 20)   /* smaller batches: one piece */
+
+typedef struct slice {
+    const char *beg;
+    size_t len;
+    jp_doc *doc;        /* root: the implicit array of its cases */
+    jp_error err;
+    size_t first;       /* index of its first case in the batch */
+} slice;
+
 struct gx_batch {
-    jp_doc *doc;
-    const jp_value *cases;
+    jp_doc *doc;                  /* parsed in one piece, or NULL */
+    const jp_value *cases;        /* ... its cases */
+    size_t n;
+    size_t n_slices;
+    slice slices[SLICES_MAX];
 };
 
-gx_batch *gx_batch_parse(const char *json, size_t len, gx_error *err)
+static int json_ws(char c) { return c == ' ' || c == '\n' || c == '\r' || c == '\t'; }
+
+/* [*a, *z): the inside of the cases array of a document that is, whitespace
+   aside, exactly {"cases":[...]}. 0 if it is not. */
+static int cases_span(const char *json, size_t len, size_t *a, size_t *z)
+{
+    size_t p = 0, q = len;
+    while (p < len && json_ws(json[p])) p++;
+    if (p == len || json[p] != '{') return 0;
+    for (p++; p < len && json_ws(json[p]); p++) {}
+    if (len - p < 7 || memcmp(json + p, "\"cases\"", 7)) return 0;
+    for (p += 7; p < len && json_ws(json[p]); p++) {}
+    if (p == len || json[p] != ':') return 0;
+    for (p++; p < len && json_ws(json[p]); p++) {}
+    if (p == len || json[p] != '[') return 0;
+    p++;
+    while (q > p && json_ws(json[q - 1])) q--;
+    if (q == p || json[q - 1] != '}') return 0;
+    for (q--; q > p && json_ws(json[q - 1]); q--) {}
+    if (q == p || json[q - 1] != ']') return 0;
+    *a = p;
+    *z = q - 1;
+    return 1;
+}
+
+/* From i (outside strings, depth 0) to at most end: the first ',' at depth 0
+   (*comma = 1) or the first close that takes the depth below 0 (*comma = 0),
+   strings skipped; end if neither comes first. */
+static size_t scan_top(const char *s, size_t i, size_t end, int *comma)
+{
+    long depth = 0;
+    *comma = 0;
+    while (i < end) {
+        char c = s[i];
+        if (c == '"') {
+            for (i++; i < end && s[i] != '"'; i++)
+                if (s[i] == '\\') i++;
+            if (i >= end) return end;
+        } else if (c == '{' || c == '[') {
+            depth++;
+        } else if (c == '}' || c == ']') {
+            if (--depth < 0) return i;
+        } else if (c == ',' && depth == 0) {
+            *comma = 1;
+            return i;
+        }
+        i++;
+    }
+    return end;
+}
+
+/* Does the comma at c look like it parts two cases? Between '}' and '{', and
+   what follows stays at depth ≥ 0 for window bytes, or up to z exactly (a
+   comma between two loads of one case fails this at the loads' ']'). */
+static int looks_like_boundary(const char *s, size_t c, size_t z, size_t window)
+{
+    size_t i = c;
+    while (i > 0 && json_ws(s[i - 1])) i--;
+    if (i == 0 || s[i - 1] != '}') return 0;
+    for (i = c + 1; i < z && json_ws(s[i]); i++) {}
+    if (i == z || s[i] != '{') return 0;
+    size_t end = z - i > window ? i + window : z, at = i;
+    for (;;) {
+        int comma;
+        at = scan_top(s, at, end, &comma);
+        if (at >= end) return 1;        /* the window passed without a close */
+        if (!comma) return at == z;     /* a close: only the array's own */
+        at++;
+    }
+}
+
+static void *parse_slice(void *arg)
+{
+    slice *sl = arg;
+    /* the implicit array stands for "[", and "{" of the document is not there */
+    sl->doc = jp_parse_items(sl->beg, sl->len, JP_MAX_DEPTH - 1, NULL, &sl->err);
+    return NULL;
+}
+
+static void free_slices(gx_batch *b)
+{
+    for (size_t k = 0; k < b->n_slices; k++) jp_free(b->slices[k].doc);
+    b->n_slices = 0;
+}
+
+/* The fast path: 1 with b's slices parsed, 0 to parse in one piece instead. */
+static int parse_sliced(gx_batch *b, const char *json, size_t len, unsigned threads)
+{
+    size_t a, z;
+    if (threads < 2 || len < PARALLEL_MIN_BYTES || !cases_span(json, len, &a, &z)) return 0;
+    if (threads > SLICES_MAX) threads = SLICES_MAX;
+    while (a < z && json_ws(json[a])) a++;
+    int comma;
+    size_t first_end = scan_top(json, a, z, &comma);   /* the first case's size guides the guesses */
+    if (!comma) return 0;
+    size_t window = 2 * (first_end - a) + 4096;
+    size_t cuts[SLICES_MAX], n_cuts = 0, from = first_end;
+    for (unsigned k = 1; k < threads; k++) {
+        size_t guess = a + (z - a) / threads * k;
+        size_t c = guess > from ? guess : from;
+        size_t stop = z - c > (z - a) / threads ? c + (z - a) / threads : z;   /* else no cut here */
+        const char *hit = NULL;
+        while (c < stop && (hit = memchr(json + c, ',', stop - c)) != NULL) {
+            c = (size_t)(hit - json);
+            if (looks_like_boundary(json, c, z, window)) break;
+            c++;
+            hit = NULL;
+        }
+        if (!hit) continue;
+        cuts[n_cuts++] = c;
+        from = c + 1;
+    }
+    if (n_cuts == 0) return 0;
+    b->n_slices = n_cuts + 1;
+    for (size_t k = 0; k <= n_cuts; k++) {
+        size_t beg = k == 0 ? a : cuts[k - 1] + 1, end = k == n_cuts ? z : cuts[k];
+        b->slices[k] = (slice){.beg = json + beg, .len = end - beg};
+    }
+    pthread_t tid[SLICES_MAX];
+    int started[SLICES_MAX] = {0};
+    for (size_t k = 1; k < b->n_slices; k++)
+        started[k] = pthread_create(&tid[k], NULL, parse_slice, &b->slices[k]) == 0;
+    parse_slice(&b->slices[0]);
+    for (size_t k = 1; k < b->n_slices; k++) {
+        if (started[k]) pthread_join(tid[k], NULL);
+        else parse_slice(&b->slices[k]);
+    }
+    size_t n = 0;
+    for (size_t k = 0; k < b->n_slices; k++) {
+        if (!b->slices[k].doc) { free_slices(b); return 0; }
+        b->slices[k].first = n;
+        n += jp_root(b->slices[k].doc)->n;
+    }
+    b->n = n;
+    return 1;
+}
+
+gx_batch *gx_batch_parse_threads(const char *json, size_t len, unsigned threads, gx_error *err)
 {
     gx_error local;
     if (!err) err = &local;
     gx_error_clear(err);
+    gx_batch *b = calloc(1, sizeof *b);
+    if (!b) { gx_fail(err, GX_INTERNAL, "", "out of memory"); return NULL; }
+    if (json && parse_sliced(b, json, len, threads)) return b;
     jp_doc *doc = parse(json, len, err);
-    if (!doc) return NULL;
+    if (!doc) { free(b); return NULL; }
     dec d;
     dec_init(&d, err);
     static const char *const keys[] = {"cases", NULL};
     const jp_value *root = jp_root(doc), *cases = NULL;
-    if (get_object(&d, root, keys) || need(&d, root, "cases", &cases)) { jp_free(doc); return NULL; }
+    if (get_object(&d, root, keys) || need(&d, root, "cases", &cases)) { jp_free(doc); free(b); return NULL; }
     if (!is_array(cases)) {
         push_key(&d, "cases");
         fail(&d, "must be an array of request documents");
         jp_free(doc);
+        free(b);
         return NULL;
     }
-    gx_batch *b = malloc(sizeof *b);
-    if (!b) { jp_free(doc); gx_fail(err, GX_INTERNAL, "", "out of memory"); return NULL; }
     b->doc = doc;
     b->cases = cases;
+    b->n = count(cases);
     return b;
 }
 
-size_t gx_batch_count(const gx_batch *b) { return b ? count(b->cases) : 0; }
+gx_batch *gx_batch_parse(const char *json, size_t len, gx_error *err)
+{
+    return gx_batch_parse_threads(json, len, 1, err);
+}
+
+static const jp_value *batch_case(const gx_batch *b, size_t i)
+{
+    if (b->doc) return jp_at(b->cases, i);
+    size_t k = b->n_slices - 1;
+    while (k > 0 && b->slices[k].first > i) k--;
+    return jp_at(jp_root(b->slices[k].doc), i - b->slices[k].first);
+}
+
+size_t gx_batch_count(const gx_batch *b) { return b ? b->n : 0; }
 
 gx_system *gx_batch_decode_case(const gx_batch *b, size_t i, const gx_limits *lim, gx_error *err)
 {
     gx_error local;
     if (!err) err = &local;
     gx_error_clear(err);
-    if (!b || i >= count(b->cases)) {
+    if (!b || i >= b->n) {
         gx_fail(err, GX_INTERNAL, "", "no such case");
         return NULL;
     }
-    return decode_tree(jp_at(b->cases, i), lim, err);
+    return decode_tree(batch_case(b, i), lim, err);
 }
 
 void gx_batch_free(gx_batch *b)
 {
     if (!b) return;
     jp_free(b->doc);
+    free_slices(b);
     free(b);
 }

@@ -68,6 +68,8 @@ typedef struct {
     size_t nm, cm;
     jp_frame *fr, *fr_inline;
     size_t nf, cf;
+    size_t max_depth;
+    int items;      /* jp_parse_items: frame 0 is an array without brackets */
 } jp_parser;
 
 static void *std_alloc(void *ctx, size_t n)
@@ -859,6 +861,13 @@ static const uchar *parse_doc(jp_parser *P, jp_value *root)
     jp_value v;
     jp_frame *f;
     p = skip_ws(p, end);
+    if (P->items) {   /* the open array of jp_parse_items: at least one value */
+        f = &P->fr[P->nf++];
+        f->tab = NULL;
+        f->tabcap = 0;
+        f->is_obj = 0;
+        f->start = P->nv;
+    }
 
 value:
     if (p == end) return fail(P, p, p, p, "unexpected token");
@@ -885,7 +894,7 @@ value:
         goto done;
     case '{':
     case '[':
-        if (P->nf == JP_MAX_DEPTH) return fail(P, p, p, p + 1, "maximum nesting depth reached");
+        if (P->nf == P->max_depth) return fail(P, p, p, p + 1, "maximum nesting depth reached");
         if (P->nf == P->cf && grow(P, (void **)&P->fr, P->fr_inline, &P->cf, sizeof *P->fr)) return fail_oom(P, p);
         f = &P->fr[P->nf++];
         f->tab = NULL;
@@ -958,7 +967,8 @@ done:
             p = skip_ws(p + 1, end);
             goto value;
         }
-        if (p < end && *p == ']') {
+        int implicit = P->items && P->nf == 1;
+        if (implicit ? p == end : p < end && *p == ']') {
             size_t n = P->nv - f->start;
             if (n > UINT32_MAX) return fail(P, p, p, p + 1, "too many array items");
             jp_value *items = arena(P, n * sizeof *items, _Alignof(jp_value));
@@ -966,14 +976,14 @@ done:
             memcpy(items, P->vals + f->start, n * sizeof *items);
             P->nv = f->start;
             P->nf--;
-            p++;
+            if (!implicit) p++;
             v.type = JP_ARRAY;
             v.n = (uint32_t)n;
             v.is_integer = 0;
             v.u.items = items;
             goto done;
         }
-        return fail(P, p, p, p < end ? p + 1 : p, "']' expected");
+        return fail(P, p, p, p < end ? p + 1 : p, implicit ? "',' or end of input expected" : "']' expected");
     }
     P->mems[P->nm - 1].value = v;
     if (p < end && *p == ',') {
@@ -1022,7 +1032,8 @@ key: {
 }
 }
 
-jp_doc *jp_parse_with(const char *buf, size_t len, const jp_allocator *a, jp_error *err)
+static jp_doc *parse_with(const char *buf, size_t len, const jp_allocator *a, jp_error *err, int items,
+                          size_t max_depth)
 {
     jp_value vals[64];
     jp_member mems[32];
@@ -1054,6 +1065,8 @@ jp_doc *jp_parse_with(const char *buf, size_t len, const jp_allocator *a, jp_err
     P.cm = sizeof mems / sizeof *mems;
     P.fr = P.fr_inline = frames;
     P.cf = sizeof frames / sizeof *frames;
+    P.items = items;
+    P.max_depth = max_depth < 1 ? 1 : max_depth;
 
     jp_block *b = block_new(&P, FIRST_BLOCK);
     if (!b) {
@@ -1085,7 +1098,17 @@ jp_doc *jp_parse_with(const char *buf, size_t len, const jp_allocator *a, jp_err
     return d;
 }
 
+jp_doc *jp_parse_with(const char *buf, size_t len, const jp_allocator *a, jp_error *err)
+{
+    return parse_with(buf, len, a, err, 0, JP_MAX_DEPTH);
+}
+
 jp_doc *jp_parse(const char *buf, size_t len, jp_error *err) { return jp_parse_with(buf, len, NULL, err); }
+
+jp_doc *jp_parse_items(const char *buf, size_t len, size_t max_depth, const jp_allocator *a, jp_error *err)
+{
+    return parse_with(buf, len, a, err, 1, max_depth);
+}
 
 const jp_value *jp_root(const jp_doc *d) { return d ? &d->root : NULL; }
 

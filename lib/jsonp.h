@@ -111,6 +111,12 @@ typedef struct jp_allocator {
    of *a and releases its memory through it in jp_free. */
 jp_doc *jp_parse_with(const char *buf, size_t len, const jp_allocator *a, jp_error *err);
 
+/* The inside of an array: one or more values separated by commas (and
+   whitespace), without the brackets; the root is that array. Frames open at
+   once, the implicit array included, are at most max_depth. Used to parse
+   the cases of a large batch in slices, concurrently. */
+jp_doc *jp_parse_items(const char *buf, size_t len, size_t max_depth, const jp_allocator *a, jp_error *err);
+
 /* Bytes of arena held by the document (blocks, headers included). */
 size_t jp_doc_bytes(const jp_doc *d);
 

@@ -130,7 +130,8 @@ static int serve(const gxd_config *cfg, unsigned long fds, const sigset_t *set)
 {
     char err[256];
     gxd_pool *pool = gxd_pool_new(cfg->solver_threads, cfg->batch_queue);
-    gxd_routes_config rc = {.max_body = cfg->max_body, .max_loads = cfg->max_loads, .pool = pool};
+    gxd_routes_config rc = {.max_body = cfg->max_body, .max_loads = cfg->max_loads, .pool = pool,
+                            .parse_threads = cfg->solver_threads};
     if (!pool || gxd_routes_init(&rc) != 0) {
         gxd_log_msg("error", "start", "cannot start the solver threads (out of memory?)");
         gxd_pool_free(pool);

@@ -197,7 +197,7 @@ static gxd_step batch(const gxd_request *rq, gxd_reply *rp)
     gx_error err;
     gx_error_clear(&err);
     uint64_t t0 = now_ns();
-    gx_batch *b = gx_batch_parse(rq->body, rq->body_len, &err);
+    gx_batch *b = gx_batch_parse_threads(rq->body, rq->body_len, g_cfg.parse_threads, &err);
     rp->parse_ns = now_ns() - t0;
     if (!b) {
         if (err.code == GX_OK || gx_encode_error(&err, -1, 0, rp->out) != 0)
