@@ -6,10 +6,27 @@
 #include <stdio.h>
 #include <string.h>
 
+/* The same value is often written more than once in a response (a joint's
+   force is also its load-axes force for an unrotated load, and its
+   multipliers; the last history entry repeats the result): a small
+   direct-mapped cache of formatted doubles, keyed by their bits, saves
+   formatting them again. */
+#define NUM_CACHE 64
+
 typedef struct out {
     gx_buf *b;
     int failed;
+    uint64_t key[NUM_CACHE];        /* 0 (+0.0, never cached): empty */
+    unsigned char len[NUM_CACHE];
+    char text[NUM_CACHE][32];
 } out;
+
+static void out_init(out *o, gx_buf *b)
+{
+    o->b = b;
+    o->failed = 0;
+    memset(o->key, 0, sizeof o->key);
+}
 
 /* Appends inline; the terminating NUL is written once, by finish(). */
 static inline void put(out *o, const char *s, size_t n)
@@ -31,12 +48,25 @@ static inline void num(out *o, double v)
         o->failed = 1;
         return;
     }
-    if (v == 0.0 && !signbit(v)) {   /* most moments of ball joints, most friction */
+    uint64_t bits;
+    memcpy(&bits, &v, sizeof bits);
+    if (bits == 0) {   /* +0.0: most moments of ball joints, most friction */
         memcpy(b->data + b->len, "0.0", 3);
         b->len += 3;
         return;
     }
-    b->len += (size_t)gx_format_double(v, b->data + b->len);
+    unsigned slot = (unsigned)((bits * 0x9E3779B97F4A7C15ull) >> 58);
+    char *dst = b->data + b->len;
+    if (o->key[slot] == bits) {
+        memcpy(dst, o->text[slot], 32);   /* the buffer has room for 32 (above) */
+        b->len += o->len[slot];
+        return;
+    }
+    int n = gx_format_double(v, dst);
+    o->key[slot] = bits;
+    o->len[slot] = (unsigned char)n;
+    memcpy(o->text[slot], dst, 32);
+    b->len += (size_t)n;
 }
 
 static void str(out *o, const char *s)
@@ -409,7 +439,8 @@ static void open_item(out *o, long index)
 
 int gx_encode_solution(const gx_system *sys, const gx_solution *s, long index, int pretty, gx_buf *b)
 {
-    out o = {b, 0};
+    out o;
+    out_init(&o, b);
     size_t from = b->len;
     open_item(&o, index);
     PUT(&o, "\"status\":\"ok\",\"joints\":");
@@ -438,7 +469,8 @@ int gx_encode_solution(const gx_system *sys, const gx_solution *s, long index, i
 
 int gx_encode_error(const gx_error *err, long index, int pretty, gx_buf *b)
 {
-    out o = {b, 0};
+    out o;
+    out_init(&o, b);
     size_t from = b->len;
     open_item(&o, index);
     PUT(&o, "\"status\":\"error\",\"error\":{");
