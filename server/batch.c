@@ -11,6 +11,8 @@
 /* Chunks per solver thread in one batch: more than one, so that a thread that
    drew cheap cases takes another chunk while one with expensive cases works on. */
 #define CHUNKS_PER_THREAD 4
+/* A chunk reserves room for its items up front only below this. */
+#define RESERVE_HINT_MAX ((size_t)256 << 20)
 
 typedef struct chunk {
     size_t lo, hi;                 /* cases [lo, hi) */
@@ -105,7 +107,7 @@ static void run_chunk(gxd_job *j, chunk *c, gx_solution *scratch)
             /* room for the rest at the first item's size and an eighth more:
                a chunk's buffer is not grown by doubling copies */
             size_t item = c->out.len - before + 1, rest = c->hi - c->lo - 1;
-            if (item < SIZE_MAX / 2 / rest)
+            if (item < RESERVE_HINT_MAX / rest)
                 (void)gx_buf_reserve(&c->out, rest * (item + item / 8));   /* a hint: may fail */
         }
         c->ok += status == 200;
