@@ -6,6 +6,7 @@
 
 #include "jsonp.h"
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,51 +23,77 @@ static inline size_t count(const jp_value *v) { return v ? v->n : 0; }
 static inline double number(const jp_value *v) { return v->u.num; }
 static inline const char *text(const jp_value *v) { return v->u.str; }
 
+/* Where the decoder is, as a path of keys and indices: pushed and popped on
+   every field, written out as a JSON pointer only when something fails. */
+#define PATH_MAX_DEPTH 32
+
 typedef struct dec {
     gx_error *err;
-    char ptr[GX_POINTER_MAX];
-    size_t len;
+    struct step { const char *key; size_t index; } path[PATH_MAX_DEPTH];   /* key NULL: index */
+    size_t depth;
+    char ptr[GX_POINTER_MAX];   /* rendered by render() */
 } dec;
 
-/* Pointer building: push a key or index, pop back to a saved length. */
+
+static void dec_init(dec *d, gx_error *err)
+{
+    d->err = err;
+    d->depth = 0;
+}
+
 static size_t push_key(dec *d, const char *key)
 {
-    size_t saved = d->len;
-    char *p = d->ptr + d->len;
-    size_t room = sizeof d->ptr - d->len;
-    if (room > 1) { *p++ = '/'; room--; }
-    for (; *key && room > 2; key++) {
-        if (*key == '~' || *key == '/') { *p++ = '~'; *p++ = *key == '~' ? '0' : '1'; room -= 2; }
-        else { *p++ = *key; room--; }
-    }
-    *p = '\0';
-    d->len = (size_t)(p - d->ptr);
+    size_t saved = d->depth;
+    if (d->depth < PATH_MAX_DEPTH) d->path[d->depth] = (struct step){key, 0};
+    d->depth++;
     return saved;
 }
 
-/* Indices are written by hand: every vector element pushes one. */
 static size_t push_index(dec *d, size_t i)
 {
-    size_t saved = d->len;
-    char tmp[24];
-    int n = 0;
-    do { tmp[n++] = (char)('0' + i % 10); i /= 10; } while (i);
-    if (d->len + (size_t)n + 2 > sizeof d->ptr) return saved;
-    d->ptr[d->len++] = '/';
-    while (n) d->ptr[d->len++] = tmp[--n];
-    d->ptr[d->len] = '\0';
+    size_t saved = d->depth;
+    if (d->depth < PATH_MAX_DEPTH) d->path[d->depth] = (struct step){NULL, i};
+    d->depth++;
     return saved;
 }
 
-static void pop(dec *d, size_t saved)
+static void pop(dec *d, size_t saved) { d->depth = saved; }
+
+/* The path as a JSON pointer (RFC 6901: '~' as "~0", '/' as "~1"), cut at
+   GX_POINTER_MAX: a key is cut off where the room ends, an index that does not
+   fit is left out. */
+static const char *render(dec *d)
 {
-    d->len = saved;
-    d->ptr[saved] = '\0';
+    size_t len = 0, n = d->depth < PATH_MAX_DEPTH ? d->depth : PATH_MAX_DEPTH;
+    for (size_t k = 0; k < n; k++) {
+        const char *key = d->path[k].key;
+        if (key) {
+            char *p = d->ptr + len;
+            size_t room = sizeof d->ptr - len;
+            if (room > 1) { *p++ = '/'; room--; }
+            for (; *key && room > 2; key++) {
+                if (*key == '~' || *key == '/') { *p++ = '~'; *p++ = *key == '~' ? '0' : '1'; room -= 2; }
+                else { *p++ = *key; room--; }
+            }
+            len = (size_t)(p - d->ptr);
+        } else {
+            char tmp[24];
+            int m = 0;
+            size_t i = d->path[k].index;
+            do { tmp[m++] = (char)('0' + i % 10); i /= 10; } while (i);
+            if (len + (size_t)m + 2 > sizeof d->ptr) continue;
+            d->ptr[len++] = '/';
+            while (m) d->ptr[len++] = tmp[--m];
+        }
+    }
+    d->ptr[len] = '\0';
+    return d->ptr;
 }
 
 static int fail(dec *d, const char *what)
 {
-    gx_fail(d->err, GX_INVALID_REQUEST, d->ptr, "%s: %s", d->ptr[0] ? d->ptr : "(document)", what);
+    const char *ptr = render(d);
+    gx_fail(d->err, GX_INVALID_REQUEST, ptr, "%s: %s", ptr[0] ? ptr : "(document)", what);
     return -1;
 }
 
@@ -77,7 +104,7 @@ static int only_keys(dec *d, const jp_value *obj, const char *const *keys)
         const char *k = obj->u.members[m].key;
         int ok = 0;
         for (const char *const *p = keys; *p; p++)
-            if (!strcmp(*p, k)) { ok = 1; break; }
+            if ((*p)[0] == k[0] && !strcmp(*p, k)) { ok = 1; break; }
         if (!ok) {
             size_t s = push_key(d, k);
             fail(d, "unknown field");
@@ -124,7 +151,7 @@ static int get_mat3(dec *d, const jp_value *v, double (*m)[3])
 /* Field helpers: look up key, push it, run, pop. */
 #define FIELD(d, obj, key, var) const jp_value *var = jp_get(obj, key)
 
-static int opt_vec(dec *d, const jp_value *obj, const char *key, double *out, int *present)
+static inline int opt_vec(dec *d, const jp_value *obj, const char *key, double *out, int *present)
 {
     FIELD(d, obj, key, v);
     if (present) *present = v != NULL;
@@ -135,7 +162,7 @@ static int opt_vec(dec *d, const jp_value *obj, const char *key, double *out, in
     return rc;
 }
 
-static int need(dec *d, const jp_value *obj, const char *key, const jp_value **out)
+static inline int need(dec *d, const jp_value *obj, const char *key, const jp_value **out)
 {
     *out = jp_get(obj, key);
     if (*out) return 0;
@@ -436,7 +463,7 @@ static int decode_def(dec *d, const jp_value *root, const gx_limits *lim, gx_sys
     size_t n = count(x);
     if (n == 0) return fail(d, "must hold at least one load");
     if (lim && lim->max_loads && n > lim->max_loads) {
-        gx_fail(d->err, GX_TOO_LARGE, d->ptr, "/loads: %zu loads is more than the limit of %zu", n, lim->max_loads);
+        gx_fail(d->err, GX_TOO_LARGE, render(d), "/loads: %zu loads is more than the limit of %zu", n, lim->max_loads);
         return -1;
     }
     def->loads = malloc(n * sizeof *def->loads);
@@ -459,7 +486,8 @@ static int decode_def(dec *d, const jp_value *root, const gx_limits *lim, gx_sys
 
 static gx_system *decode_tree(const jp_value *root, const gx_limits *lim, gx_error *err)
 {
-    dec d = {err, "", 0};
+    dec d;
+    dec_init(&d, err);
     gx_system_def def;
     gx_system_def_init(&def);
     const char **names = NULL;
@@ -495,52 +523,234 @@ gx_system *gx_decode(const char *json, size_t len, const gx_limits *lim, gx_erro
     return sys;
 }
 
+/* ---------------------------------------------------------------- batches
+ *
+ * A large batch is parsed in slices on several threads: the text between
+ * "[" and "]" of {"cases": [...]} is cut at commas that look like they part
+ * two cases, and each slice is parsed as the inside of an array
+ * (jp_parse_items). The cut points are guesses, but the result does not rest
+ * on them: a slice that parses from a true case boundary to the end as whole
+ * values separated by commas ends at a true boundary too, so when every slice
+ * parses, the document is {"cases": [slice, slice, ...]}, well-formed, with
+ * exactly these cases. When any slice fails, or the document is not plainly
+ * {"cases": [...]}, the whole document is parsed in one piece as before, and
+ * its first error (message, line, column) is the one reported. */
+
+#define SLICES_MAX 16
+#define PARALLEL_MIN_BYTES ((size_t)1 << 20)   /* smaller batches: one piece */
+
+typedef struct slice {
+    const char *beg;
+    size_t len;
+    jp_doc *doc;        /* root: the implicit array of its cases */
+    jp_error err;
+    size_t first;       /* index of its first case in the batch */
+} slice;
+
 struct gx_batch {
-    jp_doc *doc;
-    const jp_value *cases;
+    jp_doc *doc;                  /* parsed in one piece, or NULL */
+    const jp_value *cases;        /* ... its cases */
+    size_t n;
+    size_t n_slices;
+    slice slices[SLICES_MAX];
 };
 
-gx_batch *gx_batch_parse(const char *json, size_t len, gx_error *err)
+static int json_ws(char c) { return c == ' ' || c == '\n' || c == '\r' || c == '\t'; }
+
+/* [*a, *z): the inside of the cases array of a document that is, whitespace
+   aside, exactly {"cases":[...]}. 0 if it is not. */
+static int cases_span(const char *json, size_t len, size_t *a, size_t *z)
+{
+    size_t p = 0, q = len;
+    while (p < len && json_ws(json[p])) p++;
+    if (p == len || json[p] != '{') return 0;
+    for (p++; p < len && json_ws(json[p]); p++) {}
+    if (len - p < 7 || memcmp(json + p, "\"cases\"", 7)) return 0;
+    for (p += 7; p < len && json_ws(json[p]); p++) {}
+    if (p == len || json[p] != ':') return 0;
+    for (p++; p < len && json_ws(json[p]); p++) {}
+    if (p == len || json[p] != '[') return 0;
+    p++;
+    while (q > p && json_ws(json[q - 1])) q--;
+    if (q == p || json[q - 1] != '}') return 0;
+    for (q--; q > p && json_ws(json[q - 1]); q--) {}
+    if (q == p || json[q - 1] != ']') return 0;
+    *a = p;
+    *z = q - 1;
+    return 1;
+}
+
+/* From i (outside strings, depth 0) to at most end: the first ',' at depth 0
+   (*comma = 1) or the first close that takes the depth below 0 (*comma = 0),
+   strings skipped; end if neither comes first. */
+static size_t scan_top(const char *s, size_t i, size_t end, int *comma)
+{
+    long depth = 0;
+    *comma = 0;
+    while (i < end) {
+        char c = s[i];
+        if (c == '"') {
+            for (i++; i < end && s[i] != '"'; i++)
+                if (s[i] == '\\') i++;
+            if (i >= end) return end;
+        } else if (c == '{' || c == '[') {
+            depth++;
+        } else if (c == '}' || c == ']') {
+            if (--depth < 0) return i;
+        } else if (c == ',' && depth == 0) {
+            *comma = 1;
+            return i;
+        }
+        i++;
+    }
+    return end;
+}
+
+/* Does the comma at c look like it parts two cases? Between '}' and '{', and
+   what follows stays at depth ≥ 0 for window bytes, or up to z exactly (a
+   comma between two loads of one case fails this at the loads' ']'). */
+static int looks_like_boundary(const char *s, size_t c, size_t z, size_t window)
+{
+    size_t i = c;
+    while (i > 0 && json_ws(s[i - 1])) i--;
+    if (i == 0 || s[i - 1] != '}') return 0;
+    for (i = c + 1; i < z && json_ws(s[i]); i++) {}
+    if (i == z || s[i] != '{') return 0;
+    size_t end = z - i > window ? i + window : z, at = i;
+    for (;;) {
+        int comma;
+        at = scan_top(s, at, end, &comma);
+        if (at >= end) return 1;        /* the window passed without a close */
+        if (!comma) return at == z;     /* a close: only the array's own */
+        at++;
+    }
+}
+
+static void *parse_slice(void *arg)
+{
+    slice *sl = arg;
+    /* the implicit array stands for "[", and "{" of the document is not there */
+    sl->doc = jp_parse_items(sl->beg, sl->len, JP_MAX_DEPTH - 1, NULL, &sl->err);
+    return NULL;
+}
+
+static void free_slices(gx_batch *b)
+{
+    for (size_t k = 0; k < b->n_slices; k++) jp_free(b->slices[k].doc);
+    b->n_slices = 0;
+}
+
+/* The fast path: 1 with b's slices parsed, 0 to parse in one piece instead. */
+static int parse_sliced(gx_batch *b, const char *json, size_t len, unsigned threads)
+{
+    size_t a, z;
+    if (threads < 2 || len < PARALLEL_MIN_BYTES || !cases_span(json, len, &a, &z)) return 0;
+    if (threads > SLICES_MAX) threads = SLICES_MAX;
+    while (a < z && json_ws(json[a])) a++;
+    int comma;
+    size_t first_end = scan_top(json, a, z, &comma);   /* the first case's size guides the guesses */
+    if (!comma) return 0;
+    size_t window = 2 * (first_end - a) + 4096;
+    size_t cuts[SLICES_MAX], n_cuts = 0, from = first_end;
+    for (unsigned k = 1; k < threads; k++) {
+        size_t guess = a + (z - a) / threads * k;
+        size_t c = guess > from ? guess : from;
+        size_t stop = z - c > (z - a) / threads ? c + (z - a) / threads : z;   /* else no cut here */
+        const char *hit = NULL;
+        while (c < stop && (hit = memchr(json + c, ',', stop - c)) != NULL) {
+            c = (size_t)(hit - json);
+            if (looks_like_boundary(json, c, z, window)) break;
+            c++;
+            hit = NULL;
+        }
+        if (!hit) continue;
+        cuts[n_cuts++] = c;
+        from = c + 1;
+    }
+    if (n_cuts == 0) return 0;
+    b->n_slices = n_cuts + 1;
+    for (size_t k = 0; k <= n_cuts; k++) {
+        size_t beg = k == 0 ? a : cuts[k - 1] + 1, end = k == n_cuts ? z : cuts[k];
+        b->slices[k] = (slice){.beg = json + beg, .len = end - beg};
+    }
+    pthread_t tid[SLICES_MAX];
+    int started[SLICES_MAX] = {0};
+    for (size_t k = 1; k < b->n_slices; k++)
+        started[k] = pthread_create(&tid[k], NULL, parse_slice, &b->slices[k]) == 0;
+    parse_slice(&b->slices[0]);
+    for (size_t k = 1; k < b->n_slices; k++) {
+        if (started[k]) pthread_join(tid[k], NULL);
+        else parse_slice(&b->slices[k]);
+    }
+    size_t n = 0;
+    for (size_t k = 0; k < b->n_slices; k++) {
+        if (!b->slices[k].doc) { free_slices(b); return 0; }
+        b->slices[k].first = n;
+        n += jp_root(b->slices[k].doc)->n;
+    }
+    b->n = n;
+    return 1;
+}
+
+gx_batch *gx_batch_parse_threads(const char *json, size_t len, unsigned threads, gx_error *err)
 {
     gx_error local;
     if (!err) err = &local;
     gx_error_clear(err);
+    gx_batch *b = calloc(1, sizeof *b);
+    if (!b) { gx_fail(err, GX_INTERNAL, "", "out of memory"); return NULL; }
+    if (json && parse_sliced(b, json, len, threads)) return b;
     jp_doc *doc = parse(json, len, err);
-    if (!doc) return NULL;
-    dec d = {err, "", 0};
+    if (!doc) { free(b); return NULL; }
+    dec d;
+    dec_init(&d, err);
     static const char *const keys[] = {"cases", NULL};
     const jp_value *root = jp_root(doc), *cases = NULL;
-    if (get_object(&d, root, keys) || need(&d, root, "cases", &cases)) { jp_free(doc); return NULL; }
+    if (get_object(&d, root, keys) || need(&d, root, "cases", &cases)) { jp_free(doc); free(b); return NULL; }
     if (!is_array(cases)) {
         push_key(&d, "cases");
         fail(&d, "must be an array of request documents");
         jp_free(doc);
+        free(b);
         return NULL;
     }
-    gx_batch *b = malloc(sizeof *b);
-    if (!b) { jp_free(doc); gx_fail(err, GX_INTERNAL, "", "out of memory"); return NULL; }
     b->doc = doc;
     b->cases = cases;
+    b->n = count(cases);
     return b;
 }
 
-size_t gx_batch_count(const gx_batch *b) { return b ? count(b->cases) : 0; }
+gx_batch *gx_batch_parse(const char *json, size_t len, gx_error *err)
+{
+    return gx_batch_parse_threads(json, len, 1, err);
+}
+
+static const jp_value *batch_case(const gx_batch *b, size_t i)
+{
+    if (b->doc) return jp_at(b->cases, i);
+    size_t k = b->n_slices - 1;
+    while (k > 0 && b->slices[k].first > i) k--;
+    return jp_at(jp_root(b->slices[k].doc), i - b->slices[k].first);
+}
+
+size_t gx_batch_count(const gx_batch *b) { return b ? b->n : 0; }
 
 gx_system *gx_batch_decode_case(const gx_batch *b, size_t i, const gx_limits *lim, gx_error *err)
 {
     gx_error local;
     if (!err) err = &local;
     gx_error_clear(err);
-    if (!b || i >= count(b->cases)) {
+    if (!b || i >= b->n) {
         gx_fail(err, GX_INTERNAL, "", "no such case");
         return NULL;
     }
-    return decode_tree(jp_at(b->cases, i), lim, err);
+    return decode_tree(batch_case(b, i), lim, err);
 }
 
 void gx_batch_free(gx_batch *b)
 {
     if (!b) return;
     jp_free(b->doc);
+    free_slices(b);
     free(b);
 }

@@ -68,6 +68,8 @@ typedef struct {
     size_t nm, cm;
     jp_frame *fr, *fr_inline;
     size_t nf, cf;
+    size_t max_depth;
+    int items;      /* jp_parse_items: frame 0 is an array without brackets */
 } jp_parser;
 
 static void *std_alloc(void *ctx, size_t n)
@@ -444,7 +446,13 @@ static const uchar *parse_string(jp_parser *P, const uchar *q, const char **out,
         while (end - p >= 8) {
             uint64_t x;
             memcpy(&x, p, 8);
-            if (str_special(x)) break;
+            uint64_t sp = str_special(x);
+            if (sp) {
+#if !(defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__)
+                p += __builtin_ctzll(sp) >> 3;   /* the lowest flag is exact */
+#endif
+                break;
+            }
             p += 8;
         }
         while (p < end && (byte_class[*p] & C_PLAIN)) p++;
@@ -798,10 +806,35 @@ static int dup_check(jp_parser *P, jp_frame *f, const char *key, uint32_t len)
 
 /* ---------------------------------------------------------------- parser */
 
+/* Index of the first nonzero byte of x (x != 0) in memory order. */
+static inline int first_nonzero_byte(uint64_t x)
+{
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+    return __builtin_clzll(x) >> 3;
+#else
+    return __builtin_ctzll(x) >> 3;
+#endif
+}
+
+/* Every token starts above ' ', so most calls end at the first test; after a
+   whitespace byte (a newline, say), a run of spaces (indentation) is
+   skipped 8 bytes at a time. */
 static inline const uchar *skip_ws(const uchar *p, const uchar *end)
 {
-    while (p < end && (byte_class[*p] & C_WS)) p++;
-    return p;
+    for (;;) {
+        if (p == end || *p > ' ' || !(byte_class[*p] & C_WS)) return p;
+        p++;
+        while (end - p >= 8) {
+            uint64_t x;
+            memcpy(&x, p, 8);
+            x ^= ONES * ' ';
+            if (x) {
+                p += first_nonzero_byte(x);
+                break;
+            }
+            p += 8;
+        }
+    }
 }
 
 static void parser_release(jp_parser *P)
@@ -828,6 +861,13 @@ static const uchar *parse_doc(jp_parser *P, jp_value *root)
     jp_value v;
     jp_frame *f;
     p = skip_ws(p, end);
+    if (P->items) {   /* the open array of jp_parse_items: at least one value */
+        f = &P->fr[P->nf++];
+        f->tab = NULL;
+        f->tabcap = 0;
+        f->is_obj = 0;
+        f->start = P->nv;
+    }
 
 value:
     if (p == end) return fail(P, p, p, p, "unexpected token");
@@ -854,7 +894,7 @@ value:
         goto done;
     case '{':
     case '[':
-        if (P->nf == JP_MAX_DEPTH) return fail(P, p, p, p + 1, "maximum nesting depth reached");
+        if (P->nf == P->max_depth) return fail(P, p, p, p + 1, "maximum nesting depth reached");
         if (P->nf == P->cf && grow(P, (void **)&P->fr, P->fr_inline, &P->cf, sizeof *P->fr)) return fail_oom(P, p);
         f = &P->fr[P->nf++];
         f->tab = NULL;
@@ -927,7 +967,8 @@ done:
             p = skip_ws(p + 1, end);
             goto value;
         }
-        if (p < end && *p == ']') {
+        int implicit = P->items && P->nf == 1;
+        if (implicit ? p == end : p < end && *p == ']') {
             size_t n = P->nv - f->start;
             if (n > UINT32_MAX) return fail(P, p, p, p + 1, "too many array items");
             jp_value *items = arena(P, n * sizeof *items, _Alignof(jp_value));
@@ -935,14 +976,14 @@ done:
             memcpy(items, P->vals + f->start, n * sizeof *items);
             P->nv = f->start;
             P->nf--;
-            p++;
+            if (!implicit) p++;
             v.type = JP_ARRAY;
             v.n = (uint32_t)n;
             v.is_integer = 0;
             v.u.items = items;
             goto done;
         }
-        return fail(P, p, p, p < end ? p + 1 : p, "']' expected");
+        return fail(P, p, p, p < end ? p + 1 : p, implicit ? "',' or end of input expected" : "']' expected");
     }
     P->mems[P->nm - 1].value = v;
     if (p < end && *p == ',') {
@@ -991,7 +1032,8 @@ key: {
 }
 }
 
-jp_doc *jp_parse_with(const char *buf, size_t len, const jp_allocator *a, jp_error *err)
+static jp_doc *parse_with(const char *buf, size_t len, const jp_allocator *a, jp_error *err, int items,
+                          size_t max_depth)
 {
     jp_value vals[64];
     jp_member mems[32];
@@ -1023,6 +1065,8 @@ jp_doc *jp_parse_with(const char *buf, size_t len, const jp_allocator *a, jp_err
     P.cm = sizeof mems / sizeof *mems;
     P.fr = P.fr_inline = frames;
     P.cf = sizeof frames / sizeof *frames;
+    P.items = items;
+    P.max_depth = max_depth < 1 ? 1 : max_depth;
 
     jp_block *b = block_new(&P, FIRST_BLOCK);
     if (!b) {
@@ -1054,7 +1098,17 @@ jp_doc *jp_parse_with(const char *buf, size_t len, const jp_allocator *a, jp_err
     return d;
 }
 
+jp_doc *jp_parse_with(const char *buf, size_t len, const jp_allocator *a, jp_error *err)
+{
+    return parse_with(buf, len, a, err, 0, JP_MAX_DEPTH);
+}
+
 jp_doc *jp_parse(const char *buf, size_t len, jp_error *err) { return jp_parse_with(buf, len, NULL, err); }
+
+jp_doc *jp_parse_items(const char *buf, size_t len, size_t max_depth, const jp_allocator *a, jp_error *err)
+{
+    return parse_with(buf, len, a, err, 1, max_depth);
+}
 
 const jp_value *jp_root(const jp_doc *d) { return d ? &d->root : NULL; }
 
@@ -1065,27 +1119,6 @@ void jp_free(jp_doc *d)
     if (!d) return;
     jp_allocator al = d->al;
     blocks_free(&al, d->blocks);
-}
-
-const jp_value *jp_getn(const jp_value *obj, const char *key, size_t key_len)
-{
-    if (!obj || obj->type != JP_OBJECT || !key) return NULL;
-    for (uint32_t i = 0; i < obj->n; i++) {
-        const jp_member *m = &obj->u.members[i];
-        if (m->key_len == key_len && memcmp(m->key, key, key_len) == 0) return &m->value;
-    }
-    return NULL;
-}
-
-const jp_value *jp_get(const jp_value *obj, const char *key)
-{
-    return key ? jp_getn(obj, key, strlen(key)) : NULL;
-}
-
-const jp_value *jp_at(const jp_value *arr, size_t i)
-{
-    if (!arr || arr->type != JP_ARRAY || i >= arr->n) return NULL;
-    return &arr->u.items[i];
 }
 
 /* 10^e for e in [POW10_MIN, POW10_MAX]: the 128 bits after the leading one

@@ -2,13 +2,17 @@
 
 #include <pthread.h>
 #include <stdatomic.h>
+#include <stdint.h>
 #include <stdlib.h>
+#include <time.h>
 
 #include "metrics.h"
 
 /* Chunks per solver thread in one batch: more than one, so that a thread that
    drew cheap cases takes another chunk while one with expensive cases works on. */
 #define CHUNKS_PER_THREAD 4
+/* A chunk reserves room for its items up front only below this. */
+#define RESERVE_HINT_MAX ((size_t)256 << 20)
 
 typedef struct chunk {
     size_t lo, hi;                 /* cases [lo, hi) */
@@ -30,6 +34,7 @@ struct gxd_job {
     pthread_mutex_t lock;          /* done, wake, arg */
     pthread_cond_t done_cond;
     int done;
+    uint64_t submitted_ns, done_ns;
     void (*wake)(void *);
     void *arg;
 };
@@ -44,6 +49,13 @@ struct gxd_pool {
     unsigned n_threads;
     pthread_t *threads;
 };
+
+static uint64_t now_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
 
 /* ---------------------------------------------------------------- workers */
 
@@ -91,6 +103,13 @@ static void run_chunk(gxd_job *j, chunk *c, gx_solution *scratch)
             c->out_of_memory = 1;
             break;
         }
+        if (i == c->lo && c->hi - c->lo > 1) {
+            /* room for the rest at the first item's size and an eighth more:
+               a chunk's buffer is not grown by doubling copies */
+            size_t item = c->out.len - before + 1, rest = c->hi - c->lo - 1;
+            if (item < RESERVE_HINT_MAX / rest)
+                (void)gx_buf_reserve(&c->out, rest * (item + item / 8));   /* a hint: may fail */
+        }
         c->ok += status == 200;
         c->loads += st.n_loads;
         c->iterations += st.friction_iterations;
@@ -104,6 +123,7 @@ static void finish(gxd_job *j)
 {
     pthread_mutex_lock(&j->lock);
     j->done = 1;
+    j->done_ns = now_ns();
     void (*wake)(void *) = j->wake;
     void *arg = j->arg;
     pthread_cond_broadcast(&j->done_cond);
@@ -208,6 +228,7 @@ gxd_job *gxd_job_submit(gxd_pool *p, gx_batch *b, const gx_limits *lim, int *ove
         return NULL;
     if (j->n_chunks == 0)
         return j;
+    j->submitted_ns = now_ns();
     pthread_mutex_lock(&p->lock);
     int full = p->depth >= p->cap || p->stop;
     if (!full) {
@@ -254,6 +275,7 @@ void gxd_job_wait(gxd_job *j)
 void gxd_job_stats_get(const gxd_job *j, gxd_job_stats *st)
 {
     *st = (gxd_job_stats){0};
+    st->solve_ns = j->done_ns > j->submitted_ns ? j->done_ns - j->submitted_ns : 0;
     for (size_t k = 0; k < j->n_chunks; k++) {
         const chunk *c = &j->chunks[k];
         st->cases += c->hi - c->lo;
@@ -278,6 +300,33 @@ int gxd_job_write(const gxd_job *j, gx_buf *out)
             return -1;
     }
     return gx_buf_append(out, close, sizeof close - 1);
+}
+
+size_t gxd_job_piece_count(const gxd_job *j) { return 2 * j->n_chunks + 1; }
+
+size_t gxd_job_pieces(const gxd_job *j, gxd_piece *out, size_t *total)
+{
+    static const char open[] = "{\"results\":[", close[] = "]}";
+    size_t n = 0, sum = 0;
+    out[n++] = (gxd_piece){open, sizeof open - 1};
+    for (size_t k = 0; k < j->n_chunks; k++) {
+        const gx_buf *c = &j->chunks[k].out;
+        if (k > 0)
+            out[n++] = (gxd_piece){",", 1};
+        if (c->len)
+            out[n++] = (gxd_piece){c->data, c->len};
+    }
+    out[n++] = (gxd_piece){close, sizeof close - 1};
+    for (size_t k = 0; k < n; k++)
+        sum += out[k].len;
+    *total = sum;
+    return n;
+}
+
+void gxd_job_drop_batch(gxd_job *j)
+{
+    gx_batch_free(j->batch);
+    j->batch = NULL;
 }
 
 void gxd_job_free(gxd_job *j)
