@@ -247,6 +247,8 @@ static enum MHD_Result begin(struct MHD_Connection *mc, const char *url, const c
    that grows past it is read on and dropped, so that the 413 can be sent when
    it ends (MHD cannot reply in the middle of one); a client that goes on for
    long after the limit is cut off. */
+#define BODY_RESERVE_MAX (8ll << 20)
+
 static enum MHD_Result take_body(conn *c, const char *data, size_t n)
 {
     uint64_t max = c->http->max_body;
@@ -255,10 +257,11 @@ static enum MHD_Result take_body(conn *c, const char *data, size_t n)
         c->too_large = 1;
     if (c->too_large)
         return c->bytes_in > 2 * max + DRAIN_MIN ? MHD_NO : MHD_YES;
-    /* the declared length at once: no doubling copies of a large body */
+    /* the declared length at once (no doubling copies), up to a bound: a client
+       that declares much and sends little must not hold address space for it */
     size_t want = n + 1;
     if (c->body.len == 0 && c->declared > 0 && (uint64_t)c->declared <= max && (size_t)c->declared >= n)
-        want = (size_t)c->declared + 1;
+        want = (size_t)(c->declared < BODY_RESERVE_MAX ? c->declared : BODY_RESERVE_MAX) + 1;
     if (gx_buf_reserve(&c->body, want) != 0)
         return MHD_NO;
     memcpy(c->body.data + c->body.len, data, n);
