@@ -91,12 +91,13 @@ void gx_refine(const struct gx_system *sys, struct gx_work *w)
     /* The residual is looked at whatever the condition estimate: the structured
        (Woodbury) route is not backward stable, and at estimates of only 1e3–1e5
        its residual can be 1e3 times rounding. Refine while the residual exceeds
-       1e-14 ‖b‖ and each step still gains a factor of 2. */
+       1e-14 ‖b‖ and the last step gained a factor of 10: below that the
+       residual is at the noise of its own evaluation (10⁶ loads: ~1e-14). */
     double prev = INFINITY;
     for (int step = 0; step < 3; step++) {
         double rn = w->res.rr;
         if (rn <= 1e-28 * w->res.bb) break;
-        if (!(rn < prev * 0.25) || rn == 0) break;
+        if (!(rn < prev * 1e-2) || rn == 0) break;
         prev = rn;
         gx_factor_solve(F, sys, L, w->r);
         for (size_t r = 0; r < n; r++) w->x[r] += w->r[r];
