@@ -380,26 +380,30 @@ static void carrier_solve(const gx_factor *F, double *u)
     bwd_small(F->LK, 6, 6, u);
 }
 
-/* The back pass of the current right-hand side, and what follows from x in
-   the same sweep: every joint's R, M (xs) and the accelerations q̈. */
-void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                        const double *Qf, double *x, double *q, double *xs)
+/* x_i = Ẽ_i (base_i + P_i Ψ_i u) (add: x_i += that), and what follows from x
+   in the same sweep: every joint's R, M (xs) and the accelerations q̈. */
+static void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
+                       const double *Qf, const double *base, const double *u, int add, double *x, double *q,
+                       double *xs)
 {
-    double u[6], f0[6];
+    double f0[6];
     gx_psum fs;
     gx_ps_init(&fs, 6);
-    memcpy(u, F->t, sizeof u);
-    carrier_solve(F, u);
     for (size_t i = 0; i < sys->n; i++) {
         const gx_load *ld = &sys->loads[i];
         int n = lay_rows(L, i);
         double W[6], *qi = q + 6 * (i + 1);
         if (n) {
-            double pu[6], Pu[6];
+            double pu[6], Pu[6], dx[6], *xi = x + L->off[i];
             gx_psi(ld->r0, u, pu);
             pmv(F, i, pu, Pu);
-            for (int k = 0; k < 6; k++) W[k] = F->pb[6 * i + k] + Pu[k];
-            gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], W, x + L->off[i]);
+            for (int k = 0; k < 6; k++) W[k] = base[6 * i + k] + Pu[k];
+            if (add) {
+                gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], W, dx);
+                for (int k = 0; k < n; k++) xi[k] += dx[k];
+            } else {
+                gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], W, xi);
+            }
         }
         gx_wrench(sys, L, i, x, W, xs + 6 * i);
         if (Pf) { v3_add(W, W, Pf + 3 * i); v3_add(W + 3, W + 3, Qf + 3 * i); }
@@ -410,17 +414,27 @@ void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layo
     gx_carrier_acc(sys, f0, q);
 }
 
-/* x ← A⁻¹ x for any right-hand side in x (refinement, condition estimate). */
-static void solve_structured(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x)
+/* The back pass of the current right-hand side. */
+void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
+                        const double *Qf, double *x, double *q, double *xs)
 {
-    double t[6];
+    double u[6];
+    memcpy(u, F->t, sizeof u);
+    carrier_solve(F, u);
+    back_sweep(F, sys, L, Pf, Qf, F->pb, u, 0, x, q, xs);
+}
+
+/* The first sweep of a solve for any right-hand side y (rows): P_i β_i into
+   F->pg, and the carrier's t. */
+static void forward_sweep(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *y, double *t)
+{
     gx_psum ts;
     gx_ps_init(&ts, 6);
     for (size_t i = 0; i < sys->n; i++) {
         int n = lay_rows(L, i);
         if (!n) continue;
         double beta[6], c[6], *pg = F->pg + 6 * i;
-        gx_rows_sum(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], x + L->off[i], beta);
+        gx_rows_sum(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], y + L->off[i], beta);
         pmv(F, i, beta, pg);
         gx_psit(sys->loads[i].r0, pg, c);
         for (int k = 0; k < 6; k++) ts.cur[k] -= c[k];
@@ -428,6 +442,23 @@ static void solve_structured(gx_factor *F, const struct gx_system *sys, const gx
     }
     gx_ps_total(&ts, t);
     carrier_solve(F, t);
+}
+
+/* One step of refinement: x += A⁻¹ r, with R, M and q̈ of the new x from the
+   same sweep (three sweeps with the residual's, not four). */
+void gx_structured_refine(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
+                          const double *Qf, const double *r, double *x, double *q, double *xs)
+{
+    double u[6];
+    forward_sweep(F, sys, L, r, u);
+    back_sweep(F, sys, L, Pf, Qf, F->pg, u, 1, x, q, xs);
+}
+
+/* x ← A⁻¹ x for any right-hand side in x (refinement, condition estimate). */
+static void solve_structured(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x)
+{
+    double t[6];
+    forward_sweep(F, sys, L, x, t);
     for (size_t i = 0; i < sys->n; i++) {
         int n = lay_rows(L, i);
         if (!n) continue;

@@ -178,6 +178,8 @@ void gx_structured_rhs(gx_factor *F, const struct gx_system *sys, const gx_layou
                        const double *Pf, const double *Qf, double *b);
 void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
                         const double *Qf, double *x, double *q, double *xs);
+void gx_structured_refine(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
+                          const double *Qf, const double *r, double *x, double *q, double *xs);
 double gx_condition_estimate(gx_factor *F, const struct gx_system *sys, const gx_layout *L);
 void gx_factor_free(gx_factor *F);
 

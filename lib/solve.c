@@ -99,9 +99,13 @@ void gx_refine(const struct gx_system *sys, struct gx_work *w)
         if (rn <= 1e-28 * w->res.bb) break;
         if (!(rn < prev * 1e-2) || rn == 0) break;
         prev = rn;
-        gx_factor_solve(F, sys, L, w->r);
-        for (size_t r = 0; r < n; r++) w->x[r] += w->r[r];
-        gx_apply(sys, L, w->x, Pf, Qf, w->q, w->xs);
+        if (F->kind == GX_SOLVER_STRUCTURED) {
+            gx_structured_refine(F, sys, L, Pf, Qf, w->r, w->x, w->q, w->xs);
+        } else {
+            gx_factor_solve(F, sys, L, w->r);
+            for (size_t r = 0; r < n; r++) w->x[r] += w->r[r];
+            gx_apply(sys, L, w->x, Pf, Qf, w->q, w->xs);
+        }
         gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
         w->refinement_steps++;
     }
