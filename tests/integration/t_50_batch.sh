@@ -88,10 +88,12 @@ stop_daemon
 check "SIGTERM: gaussrxd exits 0" test "$DSTATUS" = 0
 
 section "batch queue full: --solver-threads 1 --batch-queue 1"
-start_daemon queue --solver-threads 1 --batch-queue 1 || return 0
-# A heavy batch: 16 cases of 2000 loads, seconds on one thread. It stays queued
-# until its last chunk is taken (3/4 of its time); a small batch sent while it
-# is queued finds the queue full.
+start_daemon queue --solver-threads 1 --batch-queue 1 --max-body 96M || return 0
+# A heavy batch: 32 cases of 2000 loads (64 MB), a second or more on one thread
+# (seconds under valgrind). It stays queued until its last chunk is taken (3/4
+# of its time); a small batch sent while it is queued finds the queue full. Its
+# size, not a sleep, makes the window: the solver got 3x faster and 16 cases
+# were not always seen queued under valgrind.
 python3 - "$FIXTURES/five-mixed.request.json" "$OUT" <<'PY'
 import copy, json, os, sys
 d = json.load(open(sys.argv[1]))
@@ -101,7 +103,7 @@ for i in range(2000):
     load = copy.deepcopy(base[i % len(base)])
     load["name"] = "L%d" % i
     d["loads"].append(load)
-json.dump({"cases": [d] * 16}, open(os.path.join(sys.argv[2], "heavy.json"), "w"))
+json.dump({"cases": [d] * 32}, open(os.path.join(sys.argv[2], "heavy.json"), "w"))
 PY
 printf '{"cases": [%s]}' "$(cat "$FIXTURES/one-fixed.request.json")" > "$OUT/small-batch.json"
 curl -s -o "$OUT/heavy-result.json" -w '%{http_code}' -H 'Content-Type: application/json' \
@@ -109,7 +111,7 @@ curl -s -o "$OUT/heavy-result.json" -w '%{http_code}' -H 'Content-Type: applicat
 heavy=$!
 # Wait until it is queued (the gauge), then another batch finds the queue full.
 queued=0
-for i in $(seq 1 400); do
+for i in $(seq 1 1200); do
     [ "$(metric gaussrx_batch_queue_depth)" = 1 ] && { queued=1; break; }
     sleep 0.05
 done
@@ -123,6 +125,6 @@ check "GET /healthz is answered while the batch runs" status_is 200
 check "... the refusal is counted" test "$(metric gaussrx_batches_rejected_total)" = 1
 wait "$heavy"
 check "the heavy batch completes with 200" test "$(cat "$OUT/heavy-status")" = 200
-check "... with its 16 results" jis "$OUT/heavy-result.json" /results/15/index 15
+check "... with its 32 results" jis "$OUT/heavy-result.json" /results/31/index 31
 stop_daemon
 check "SIGTERM: gaussrxd exits 0" test "$DSTATUS" = 0
