@@ -61,14 +61,12 @@ size_t gx_layout_load(gx_layout *L, const struct gx_system *sys, size_t i, size_
     }
 }
 
-int gx_layout_build(gx_layout *L, const struct gx_system *sys, const unsigned char *held,
-                    const unsigned char *stick_v, const unsigned char *stick_w)
+/* Every load's rows by the marks (the dense solver forms A from them first). */
+size_t gx_layout_rows(gx_layout *L, const struct gx_system *sys)
 {
-    gx_layout_marks(L, sys, held, stick_v, stick_w);
     size_t r = 0;
     for (size_t i = 0; i < sys->n; i++) r = gx_layout_load(L, sys, i, r);
-    L->n_rows = r;
-    return 0;
+    return L->n_rows = r;
 }
 
 /* Force R (translation rows) and couple M (rotation rows) that the rows of

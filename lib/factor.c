@@ -95,9 +95,6 @@ static inline void pmv(const gx_factor *F, size_t i, const double *v, double *ou
     }
 }
 
-/* 𝓜_p → P = 𝓜_p − U G⁻¹ Uᵀ, U = 𝓜_p Fᵀ, G = F 𝓜_p Fᵀ over the free
-   directions (the sliding ones unless they stick, the turning ones likewise).
-   Returns the free direction of the first bad pivot + 1, or 0. */
 /* P = 𝓜_p − Σ_j v_j v_jᵀ, with the rank known (the loops then unroll) */
 static inline void downdate(double (*M)[6], const double (*V)[6], int k)
 {
@@ -141,6 +138,9 @@ static int articulate_ball(double (*M)[6])
     return 0;
 }
 
+/* 𝓜_p → P = 𝓜_p − U G⁻¹ Uᵀ, U = 𝓜_p Fᵀ, G = F 𝓜_p Fᵀ over the free
+   directions (the sliding ones unless they stick, the turning ones likewise).
+   Returns the free direction of the first bad pivot + 1, or 0. */
 static int articulate(const gx_load *ld, int nt, int nr, double (*M)[6])
 {
     int k = nt + nr;
@@ -231,25 +231,17 @@ static inline double block_norms(const gx_load *ld, const double (*e)[3], int nt
     return sqrt((double)n) * om;
 }
 
-static int grow_bytes(unsigned char **p, size_t *cap, size_t need)
+/* *p holds at least need elements of size bytes (cap counts elements) */
+static int grow_n(void **p, size_t *cap, size_t need, size_t size)
 {
     if (*cap >= need) return 0;
-    unsigned char *q = realloc(*p, need);
+    void *q = realloc(*p, need * size);
     if (!q) return -1;
     *p = q;
     *cap = need;
     return 0;
 }
-
-static int grow(double **p, size_t *cap, size_t need)
-{
-    if (*cap >= need) return 0;
-    double *q = realloc(*p, need * sizeof *q);
-    if (!q) return -1;
-    *p = q;
-    *cap = need;
-    return 0;
-}
+#define GROW(ptr, cap, need) grow_n((void **)&(ptr), &(cap), (need), sizeof *(ptr))
 
 /* The right-hand side of load i from ξ_i: its rows b_i = −S_i ξ_i, P_i β_i = −P_i ξ_i,
    and its share −Ψᵀ P_i β_i of t. */
@@ -271,8 +263,8 @@ static inline void rhs_load(const gx_factor *F, size_t i, const gx_load *ld, con
 static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layout *L, double *b, gx_error *err)
 {
     size_t cap = sys->n ? sys->n : 1;
-    if (grow(&F->P, &F->cap_P, 36 * cap) || grow(&F->pb, &F->cap_pb, 6 * cap) ||
-        grow(&F->pg, &F->cap_pg, 6 * cap) || grow_bytes(&F->ball, &F->cap_ball, cap)) {
+    if (GROW(F->P, F->cap_P, 36 * cap) || GROW(F->pb, F->cap_pb, 6 * cap) || GROW(F->pg, F->cap_pg, 6 * cap) ||
+        GROW(F->ball, F->cap_ball, cap)) {
         gx_fail(err, GX_INTERNAL, "", "out of memory");
         return -1;
     }
@@ -454,7 +446,7 @@ void gx_structured_refine(gx_factor *F, const struct gx_system *sys, const gx_la
     back_sweep(F, sys, L, Pf, Qf, F->pg, u, 1, x, q, xs);
 }
 
-/* x ← A⁻¹ x for any right-hand side in x (refinement, condition estimate). */
+/* x ← A⁻¹ x for any right-hand side in x (Hager's condition estimate). */
 static void solve_structured(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x)
 {
     double t[6];
@@ -470,14 +462,14 @@ static void solve_structured(gx_factor *F, const struct gx_system *sys, const gx
     }
 }
 
-static int factor_dense(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *hbuf, gx_error *err)
+static int factor_dense(gx_factor *F, const struct gx_system *sys, const gx_layout *L, gx_error *err)
 {
     size_t n = L->n_rows;
-    if (grow(&F->A, &F->cap_A, n > 0 ? n * n : 1)) {
+    if (GROW(F->A, F->cap_A, n > 0 ? n * n : 1) || GROW(F->hbuf, F->cap_hbuf, n > 0 ? 12 * n : 1)) {
         gx_fail(err, GX_INTERNAL, "", "out of memory");
         return -1;
     }
-    gx_form_dense(sys, L, F->A, hbuf);
+    gx_form_dense(sys, L, F->A, F->hbuf);
     if (n == 0) { F->anorm = 0; F->rcond = 1; F->min_pivot = 1; F->cond = 1; return 0; }
     /* A is stored in full and symmetric: its row-major buffer is its column-major one. */
     F->anorm = LAPACKE_dlansy(LAPACK_COL_MAJOR, '1', 'L', (lapack_int)n, F->A, (lapack_int)n);
@@ -506,17 +498,8 @@ int gx_factor_build(gx_factor *F, const struct gx_system *sys, gx_layout *L, gx_
     F->kind = kind;
     F->cond = 0;
     if (kind == GX_SOLVER_DENSE) {
-        size_t r = 0;
-        for (size_t i = 0; i < sys->n; i++) r = gx_layout_load(L, sys, i, r);
-        L->n_rows = F->n = r;
-        size_t need = 12 * r;
-        if (need > F->cap_hbuf) {
-            double *p = realloc(F->hbuf, (need ? need : 1) * sizeof *p);
-            if (!p) { gx_fail(err, GX_INTERNAL, "", "out of memory"); return -1; }
-            F->hbuf = p;
-            F->cap_hbuf = need;
-        }
-        if (factor_dense(F, sys, L, F->hbuf, err)) return -1;
+        F->n = gx_layout_rows(L, sys);
+        if (factor_dense(F, sys, L, err)) return -1;
         if (b) gx_rhs_rows(sys, L, sys->a0, NULL, NULL, b);
         return 0;
     }

@@ -292,7 +292,7 @@ int gx_channels_update(const struct gx_system *sys, struct gx_work *w)
         double lin[3], ang[3], R[3], M[3], Hv[3], Hw[3];
         gx_rel_acc(sys, i, w->q, 1, lin, ang);
         gx_reaction_split(sys, &w->lay, i, w->x, R, M, Hv, Hw);
-        double N = v3_norm(w->xs + 6 * i);
+        double N = v3_norm(R);
         for (int ch = 0; ch < 2; ch++) {
             unsigned char *kind = ch ? &w->kind_w[i] : &w->kind_v[i];
             double *dir = (ch ? w->dir_w : w->dir_v) + 3 * i;

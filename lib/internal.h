@@ -152,11 +152,10 @@ int gx_validate_velocities(const struct gx_system *sys, gx_error *err);
 int gx_sym_eig3(const double *A, double *ev);   /* eigenvalues ascending */
 
 /* assemble.c */
-int gx_layout_build(gx_layout *L, const struct gx_system *sys, const unsigned char *held,
-                    const unsigned char *stick_v, const unsigned char *stick_w);
 void gx_layout_marks(gx_layout *L, const struct gx_system *sys, const unsigned char *held,
                      const unsigned char *stick_v, const unsigned char *stick_w);
 size_t gx_layout_load(gx_layout *L, const struct gx_system *sys, size_t i, size_t r);
+size_t gx_layout_rows(gx_layout *L, const struct gx_system *sys);
 void gx_apply(const struct gx_system *sys, const gx_layout *L, const double *x, const double *Pf,
               const double *Qf, double *q, double *xs);
 void gx_residual(const struct gx_system *sys, const gx_layout *L, const double *q, const double *x,
@@ -199,6 +198,7 @@ double gx_min_delta_z(const struct gx_system *sys, const struct gx_work *w, doub
 double gx_carrier_delta_z(const struct gx_system *sys, const double *f0);
 void gx_friction_zero(const struct gx_system *sys, struct gx_work *w);
 const double *gx_row_wrench(const struct gx_work *w, size_t i, double *buf);
+void gx_joint_friction(const struct gx_system *sys, const struct gx_work *w, size_t i, double *force, double *moment);
 void gx_record_iteration(const struct gx_system *sys, struct gx_work *w, int k, int has_rel, double rel);
 
 /* friction.c: the friction iteration of one round */

@@ -140,18 +140,7 @@ static void fill_joint(const struct gx_system *sys, const struct gx_work *w, siz
     r->slide = channel_state(w->kind_v[i]);
     r->turn = channel_state(w->kind_w[i]);
     r->state = joint_state(r->slide, r->turn);
-    v3_zero(r->friction_force);
-    v3_zero(r->friction_moment);
-    if (w->fric) {
-        v3_set(r->friction_force, w->Pf + 3 * i);
-        v3_set(r->friction_moment, w->Qf + 3 * i);
-    }
-    if (r->slide == GX_STATE_STICK || r->turn == GX_STATE_STICK) {
-        double R[3], M[3], Hv[3], Hw[3];
-        gx_reaction_split(sys, &w->lay, i, w->x, R, M, Hv, Hw);
-        if (r->slide == GX_STATE_STICK) v3_set(r->friction_force, Hv);
-        if (r->turn == GX_STATE_STICK) v3_set(r->friction_moment, Hw);
-    }
+    gx_joint_friction(sys, w, i, r->friction_force, r->friction_moment);
 }
 
 /* One sweep over the loads for the report: the held joints, the

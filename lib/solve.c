@@ -49,6 +49,9 @@ void gx_friction_zero(const struct gx_system *sys, struct gx_work *w)
     w->fric_zero = 1;
 }
 
+/* The friction forces on the loads, or NULL when there are none (all zero). */
+static const double *friction_P(const struct gx_work *w) { return w->fric && !w->fric_zero ? w->Pf : NULL; }
+
 /* b = −(J a_f + c) at the current friction forces, x = A⁻¹ b, q̈ and the
    joints' R, M; with check, gx_refine too. A friction iteration leaves the
    check to the end of its round: its intermediate iterates need no
@@ -58,7 +61,7 @@ int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w, int che
     gx_layout *L = &w->lay;
     gx_factor *F = &w->fac;
     size_t n = L->n_rows;
-    const double *Pf = w->fric && !w->fric_zero ? w->Pf : NULL, *Qf = Pf ? w->Qf : NULL;
+    const double *Pf = friction_P(w), *Qf = Pf ? w->Qf : NULL;
     int ready = w->rhs_ready && w->fric_zero;
     w->rhs_ready = 0;
     if (F->kind == GX_SOLVER_STRUCTURED) {
@@ -85,7 +88,7 @@ void gx_refine(const struct gx_system *sys, struct gx_work *w)
     gx_layout *L = &w->lay;
     gx_factor *F = &w->fac;
     size_t n = L->n_rows;
-    const double *Pf = w->fric && !w->fric_zero ? w->Pf : NULL, *Qf = Pf ? w->Qf : NULL;
+    const double *Pf = friction_P(w), *Qf = Pf ? w->Qf : NULL;
     gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
     if (n == 0) return;
     /* The residual is looked at whatever the condition estimate: the structured
@@ -142,6 +145,24 @@ double gx_min_delta_z(const struct gx_system *sys, const struct gx_work *w, doub
     return total + z0;
 }
 
+/* Joint i's friction: the slipping force and couple, or where a channel
+   sticks, what its stuck rows hold. */
+void gx_joint_friction(const struct gx_system *sys, const struct gx_work *w, size_t i, double *force, double *moment)
+{
+    v3_zero(force);
+    v3_zero(moment);
+    if (w->fric) {
+        v3_set(force, w->Pf + 3 * i);
+        v3_set(moment, w->Qf + 3 * i);
+    }
+    if (w->kind_v[i] == GX_CH_STUCK || w->kind_w[i] == GX_CH_STUCK) {
+        double R[3], M[3], Hv[3], Hw[3];
+        gx_reaction_split(sys, &w->lay, i, w->x, R, M, Hv, Hw);
+        if (w->kind_v[i] == GX_CH_STUCK) v3_set(force, Hv);
+        if (w->kind_w[i] == GX_CH_STUCK) v3_set(moment, Hw);
+    }
+}
+
 /* Room for iteration k: cap_iter iterations of hist_n joints each. It grows
    with the iterations and with the joints (a larger system solved later within
    the work's capacity). A realloc moves the rows, so the iterations already
@@ -182,14 +203,7 @@ void gx_record_iteration(const struct gx_system *sys, struct gx_work *w, int k, 
         gx_history_joint *h = &it->joints[j++];
         v3_set(h->force, w->xs + 6 * i);
         v3_set(h->moment, w->xs + 6 * i + 3);
-        v3_set(h->friction_force, w->Pf + 3 * i);
-        v3_set(h->friction_moment, w->Qf + 3 * i);
-        if (w->kind_v[i] == GX_CH_STUCK || w->kind_w[i] == GX_CH_STUCK) {
-            double R[3], M[3], Hv[3], Hw[3];
-            gx_reaction_split(sys, &w->lay, i, w->x, R, M, Hv, Hw);
-            if (w->kind_v[i] == GX_CH_STUCK) v3_set(h->friction_force, Hv);
-            if (w->kind_w[i] == GX_CH_STUCK) v3_set(h->friction_moment, Hw);
-        }
+        gx_joint_friction(sys, w, i, h->friction_force, h->friction_moment);
     }
     w->n_iter = (size_t)k + 1;
 }
