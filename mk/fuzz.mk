@@ -112,7 +112,10 @@ hostile: $(BUILD)/gaussrxd
 # indirect or possible) or error is exit status 99, which the tests' "exits 0"
 # checks see. The hostile-input suite runs under it too, without its 10 MB and
 # 100,000-deep bodies (HOSTILE_QUICK), which memcheck makes slow.
-LEAK_VALGRIND ?= valgrind -q --leak-check=full --show-leak-kinds=definite,indirect,possible \
+# --fair-sched=yes: valgrind runs one thread at a time, and its default lock
+# lets a busy solver thread starve the others for seconds (a SIGTERM or a
+# /metrics request then waits until the batch is solved).
+LEAK_VALGRIND ?= valgrind -q --fair-sched=yes --leak-check=full --show-leak-kinds=definite,indirect,possible \
   --errors-for-leak-kinds=definite,indirect,possible --error-exitcode=99 \
   --suppressions=tests/hostile/valgrind.supp
 
