@@ -239,6 +239,7 @@ static int grow_n(void **p, size_t *cap, size_t need, size_t size)
     if (!q) return -1;
     *p = q;
     *cap = need;
+    gx_advise_huge(q, need * size);
     return 0;
 }
 #define GROW(ptr, cap, need) grow_n((void **)&(ptr), &(cap), (need), sizeof *(ptr))
@@ -339,26 +340,6 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
     return 0;
 }
 
-/* The right-hand side at friction (P, Q) on the loads, a0 the carrier's free
-   acceleration with the friction on it: b, and P_i β_i and t for the back pass. */
-void gx_structured_rhs(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *a0,
-                       const double *Pf, const double *Qf, double *b)
-{
-    gx_psum ts;
-    gx_ps_init(&ts, 6);
-    for (size_t i = 0; i < sys->n; i++) {
-        int n = lay_rows(L, i);
-        if (!n) continue;
-        const gx_load *ld = &sys->loads[i];
-        double xi[6];
-        gx_xi(ld, a0, Pf ? Pf + 3 * i : NULL, Qf ? Qf + 3 * i : NULL, xi);
-        rhs_load(F, i, ld, (const double (*)[3])L->e[L->off[i]], L->ntr[i], n, L->ax[i], xi,
-                 b + L->off[i], F->pb + 6 * i, ts.cur);
-        gx_ps_next(&ts);
-    }
-    gx_ps_total(&ts, F->t);
-}
-
 /* The rows x is read against: D_i⁻¹ = Ẽ_i P_i Ẽ_iᵀ with Ẽ_i = (S_i S_iᵀ)⁻¹ S_i,
    which is S_i itself unless a custom joint's directions are not orthonormal. */
 static inline const double (*dual_rows(const struct gx_system *sys, const gx_layout *L, size_t i))[3]
@@ -372,11 +353,12 @@ static void carrier_solve(const gx_factor *F, double *u)
     bwd_small(F->LK, 6, 6, u);
 }
 
-/* x_i = Ẽ_i (base_i + P_i Ψ_i u) (add: x_i += that), and what follows from x
-   in the same sweep: every joint's R, M (xs) and the accelerations q̈. */
+/* x_i = Ẽ_i (base_i + P_i Ψ_i u − corr_i) (add: x_i += that; corr_i only on
+   loads with friction, when given), and what follows from x in the same sweep:
+   every joint's R, M (xs) and the accelerations q̈. */
 static void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                       const double *Qf, const double *base, const double *u, int add, double *x, double *q,
-                       double *xs)
+                       const double *Qf, const double *base, const double *corr, const double *u, int add,
+                       double *x, double *q, double *xs)
 {
     double f0[6];
     gx_psum fs;
@@ -390,6 +372,8 @@ static void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx
             gx_psi(ld->r0, u, pu);
             pmv(F, i, pu, Pu);
             for (int k = 0; k < 6; k++) W[k] = base[6 * i + k] + Pu[k];
+            if (corr && ld->has_friction)
+                for (int k = 0; k < 6; k++) W[k] -= corr[6 * i + k];
             if (add) {
                 gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], W, dx);
                 for (int k = 0; k < n; k++) xi[k] += dx[k];
@@ -413,7 +397,42 @@ void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layo
     double u[6];
     memcpy(u, F->t, sizeof u);
     carrier_solve(F, u);
-    back_sweep(F, sys, L, Pf, Qf, F->pb, u, 0, x, q, xs);
+    back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, u, 0, x, q, xs);
+}
+
+/* The solve at friction (P, Q) on the loads and f0 on the carrier, from the
+   ideal right-hand side the factor pass left: x is affine in the friction, and
+   ξ_i moves by δ_i − Ψ_i Δa0 (δ_i from load i's own friction, Δa0 = 𝓜₀⁻¹ f0
+   the carrier's), so t moves by f0 + Σ Ψ_iᵀ P_i δ_i − (K − 𝓜₀) Δa0 and
+   u + Δa0 = K⁻¹(t + f0 + Σ Ψ_iᵀ P_i δ_i): one back sweep, with the P_i δ_i of
+   the loads with friction (in F->pg). The loads without friction, whatever
+   their number, cost nothing more than that sweep; b is left to the caller. */
+void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
+                            const double *Qf, const double *f0, double *x, double *q, double *xs)
+{
+    double u[6];
+    gx_psum ts;
+    gx_ps_init(&ts, 6);
+    for (size_t i = 0; i < sys->n; i++) {
+        const gx_load *ld = &sys->loads[i];
+        if (!ld->has_friction || !lay_rows(L, i)) continue;
+        double d[6], t[3], c[6], *pd = F->pg + 6 * i;
+        const double *P = Pf + 3 * i, *Q = Qf + 3 * i;
+        v3_cross(t, ld->rho, P);
+        v3_add(t, t, Q);
+        m3_mul_v(d + 3, ld->invI, t);
+        v3_cross(t, d + 3, ld->rho);
+        v3_scale(d, ld->inv_m, P);
+        v3_add(d, d, t);
+        pmv(F, i, d, pd);
+        gx_psit(ld->r0, pd, c);
+        for (int k = 0; k < 6; k++) ts.cur[k] += c[k];
+        gx_ps_next(&ts);
+    }
+    gx_ps_total(&ts, u);
+    for (int k = 0; k < 6; k++) u[k] += F->t[k] + f0[k];
+    carrier_solve(F, u);
+    back_sweep(F, sys, L, Pf, Qf, F->pb, F->pg, u, 0, x, q, xs);
 }
 
 /* The first sweep of a solve for any right-hand side y (rows): P_i β_i into
@@ -443,7 +462,7 @@ void gx_structured_refine(gx_factor *F, const struct gx_system *sys, const gx_la
 {
     double u[6];
     forward_sweep(F, sys, L, r, u);
-    back_sweep(F, sys, L, Pf, Qf, F->pg, u, 1, x, q, xs);
+    back_sweep(F, sys, L, Pf, Qf, F->pg, NULL, u, 1, x, q, xs);
 }
 
 /* x ← A⁻¹ x for any right-hand side in x (Hager's condition estimate). */

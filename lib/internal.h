@@ -112,8 +112,11 @@ struct gx_work {
     double *xs;                 /* R, M of every joint at x (0 when not held), 6 n */
     gx_resid res;               /* of x */
     double a0f[6];              /* the carrier's free acceleration, friction on it included */
+    double f0[6];               /* the friction's wrench on the carrier (a0f = a0 + 𝓜₀⁻¹ f0) */
     int fric_zero;              /* Pf, Qf are all zero (a0f = a0) */
-    int rhs_ready;              /* the factor pass left b (and P β, t) of zero friction */
+    int b_ideal, b_fric;        /* b is that of no friction (the factor pass leaves it), or of
+                                   the current friction (a structured solve does not write b:
+                                   ensure_b in solve.c does, when the residual needs it) */
     int have_zero;              /* x, q̈ are the current layout's solution without friction */
     int checked;                /* gx_refine has seen the current x */
     double *Pf, *Qf;            /* friction force / couple on each load at its pole, 3 n */
@@ -173,10 +176,10 @@ double gx_wdot(double inv_m, const double *invI, const double *u, const double *
 int gx_factor_build(gx_factor *F, const struct gx_system *sys, gx_layout *L, gx_solver_kind kind, double *b,
                     gx_error *err);
 void gx_factor_solve(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x);
-void gx_structured_rhs(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *a0,
-                       const double *Pf, const double *Qf, double *b);
 void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
                         const double *Qf, double *x, double *q, double *xs);
+void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
+                            const double *Qf, const double *f0, double *x, double *q, double *xs);
 void gx_structured_refine(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
                           const double *Qf, const double *r, double *x, double *q, double *xs);
 double gx_condition_estimate(gx_factor *F, const struct gx_system *sys, const gx_layout *L);
@@ -214,6 +217,8 @@ void gx_project(const double *F, int nf, const double *v, double *out);
 /* report.c */
 double gx_energy_s(const struct gx_system *sys, const double *q);
 int gx_work_reserve(struct gx_work *w, const struct gx_system *sys);
+/* Asks for transparent huge pages inside a large block (a hint; see work.c). */
+void gx_advise_huge(void *p, size_t bytes);
 void gx_work_free(struct gx_work *w);
 
 #endif

@@ -318,6 +318,7 @@ static int alloc_system(struct gx_system *sys, const gx_system_def *def)
     sys->loads = calloc(def->n_loads, sizeof *sys->loads);
     sys->released = calloc(def->n_loads, 1);
     sys->carrier_name = malloc(names);
+    gx_advise_huge(sys->loads, def->n_loads * sizeof *sys->loads);
     return sys->loads && sys->released && sys->carrier_name ? 0 : -1;
 }
 

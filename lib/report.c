@@ -67,6 +67,8 @@ static int solution_reserve(gx_solution *s, const struct gx_system *sys)
         s->accelerations.loads = malloc(n * sizeof *s->accelerations.loads);
         s->delta_z_by_body = malloc((n + 1) * sizeof *s->delta_z_by_body);
         if (!s->joints || !s->accelerations.loads || !s->delta_z_by_body) return -1;
+        gx_advise_huge(s->joints, n * sizeof *s->joints);
+        gx_advise_huge(s->accelerations.loads, n * sizeof *s->accelerations.loads);
     }
     /* the separation's arrays only for systems that release something, at the
        capacity of the others (a fresh size frees them all) */

@@ -15,7 +15,6 @@
    slip; the carrier takes them back, which moves its free acceleration. */
 void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const double *N)
 {
-    double f0[6];
     gx_psum fs;
     gx_ps_init(&fs, 6);
     for (size_t i = 0; i < sys->n; i++, gx_ps_next(&fs)) {
@@ -34,9 +33,10 @@ void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const do
         gx_psit(ld->r0, W, c);
         for (int k = 0; k < 6; k++) fs.cur[k] -= c[k];
     }
-    gx_ps_total(&fs, f0);
-    gx_carrier_acc(sys, f0, w->a0f);
+    gx_ps_total(&fs, w->f0);
+    gx_carrier_acc(sys, w->f0, w->a0f);
     w->fric_zero = 0;
+    w->b_fric = 0;
 }
 
 void gx_friction_zero(const struct gx_system *sys, struct gx_work *w)
@@ -46,29 +46,39 @@ void gx_friction_zero(const struct gx_system *sys, struct gx_work *w)
         memset(w->Qf, 0, 3 * sys->n * sizeof *w->Qf);
     }
     memcpy(w->a0f, sys->a0, sizeof w->a0f);
+    memset(w->f0, 0, sizeof w->f0);
     w->fric_zero = 1;
 }
 
 /* The friction forces on the loads, or NULL when there are none (all zero). */
 static const double *friction_P(const struct gx_work *w) { return w->fric && !w->fric_zero ? w->Pf : NULL; }
 
-/* b = −(J a_f + c) at the current friction forces, x = A⁻¹ b, q̈ and the
-   joints' R, M; with check, gx_refine too. A friction iteration leaves the
-   check to the end of its round: its intermediate iterates need no
-   refinement, and the residual pass would cost as much as the solve. */
+/* b = −(J a_f + c) at the current friction, unless w has it already. */
+static void ensure_b(const struct gx_system *sys, struct gx_work *w)
+{
+    if (w->fric_zero ? w->b_ideal : w->b_fric) return;
+    const double *Pf = friction_P(w), *Qf = Pf ? w->Qf : NULL;
+    gx_rhs_rows(sys, &w->lay, w->a0f, Pf, Qf, w->b);
+    w->b_ideal = w->fric_zero;
+    w->b_fric = !w->fric_zero;
+}
+
+/* x = A⁻¹ b at the current friction forces, q̈ and the joints' R, M; with
+   check, gx_refine too. A friction iteration leaves the check to the end of
+   its round: its intermediate iterates need no refinement, and the residual
+   pass would cost as much as the solve. The structured solver needs no b
+   (gx_structured_friction), so b is made only for the check. */
 int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w, int check)
 {
     gx_layout *L = &w->lay;
     gx_factor *F = &w->fac;
     size_t n = L->n_rows;
     const double *Pf = friction_P(w), *Qf = Pf ? w->Qf : NULL;
-    int ready = w->rhs_ready && w->fric_zero;
-    w->rhs_ready = 0;
     if (F->kind == GX_SOLVER_STRUCTURED) {
-        if (!ready) gx_structured_rhs(F, sys, L, w->a0f, Pf, Qf, w->b);
-        gx_structured_back(F, sys, L, Pf, Qf, w->x, w->q, w->xs);
+        if (Pf) gx_structured_friction(F, sys, L, Pf, Qf, w->f0, w->x, w->q, w->xs);
+        else gx_structured_back(F, sys, L, NULL, NULL, w->x, w->q, w->xs);
     } else {
-        if (!ready) gx_rhs_rows(sys, L, w->a0f, Pf, Qf, w->b);
+        ensure_b(sys, w);
         memcpy(w->x, w->b, n * sizeof *w->x);
         gx_factor_solve(F, sys, L, w->x);
         gx_apply(sys, L, w->x, Pf, Qf, w->q, w->xs);
@@ -89,6 +99,7 @@ void gx_refine(const struct gx_system *sys, struct gx_work *w)
     gx_factor *F = &w->fac;
     size_t n = L->n_rows;
     const double *Pf = friction_P(w), *Qf = Pf ? w->Qf : NULL;
+    ensure_b(sys, w);
     gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
     if (n == 0) return;
     /* The residual is looked at whatever the condition estimate: the structured
@@ -247,7 +258,8 @@ static int factor_layout(const struct gx_system *sys, struct gx_work *w, gx_erro
 {
     gx_layout *L = &w->lay;
     if (gx_factor_build(&w->fac, sys, L, w->solver, w->b, err)) return -1;
-    w->rhs_ready = 1;
+    w->b_ideal = 1;
+    w->b_fric = 0;
     w->have_zero = 0;
     w->cond = gx_condition_estimate(&w->fac, sys, L);
     return 0;

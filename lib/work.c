@@ -1,15 +1,39 @@
 /* The solver's scratch memory: sized for the largest system seen, kept with
    the solution, so that repeated solves of same-size systems allocate nothing. */
+#define _DEFAULT_SOURCE   /* madvise's MADV_HUGEPAGE */
 #include "internal.h"
 
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
+
+#define HUGE_PAGE ((uintptr_t)2 << 20)
+
+/* Past a few MiB, every sweep over the loads walks the page tables once per
+   4 KiB of each of its arrays; that, not the bandwidth, made 10⁵–10⁶ loads
+   slow. Where the kernel gives transparent huge pages on request (its
+   "madvise" mode, Debian's default), the whole 2 MiB pages inside the block
+   are asked for. A hint only: an old kernel or a failure changes nothing. */
+void gx_advise_huge(void *p, size_t bytes)
+{
+#ifdef MADV_HUGEPAGE
+    if (!p || bytes < 2 * HUGE_PAGE) return;
+    uintptr_t a = ((uintptr_t)p + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1);
+    uintptr_t e = ((uintptr_t)p + bytes) & ~(HUGE_PAGE - 1);
+    if (e > a) (void)madvise((void *)a, e - a, MADV_HUGEPAGE);
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
 
 static int grow(void **p, size_t bytes)
 {
     void *q = realloc(*p, bytes ? bytes : 1);
     if (!q) return -1;
     *p = q;
+    gx_advise_huge(q, bytes);
     return 0;
 }
 

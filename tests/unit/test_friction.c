@@ -834,6 +834,85 @@ static void check_history(const gx_system_def *def, const gx_solution *s, const 
     }
 }
 
+/* ---------------------------------------------------------------- the two solvers */
+
+static double hist_scale(const gx_solution *s)
+{
+    double m = 0;
+    for (size_t k = 0; k < s->friction.n_history; k++)
+        for (size_t j = 0; j < s->n_joints; j++) {
+            const gx_history_joint *h = &s->friction.history[k].joints[j];
+            m = fmax(m, fmax(fmax(tl_maxabs(h->force, 3), tl_maxabs(h->moment, 3)),
+                             fmax(tl_maxabs(h->friction_force, 3), tl_maxabs(h->friction_moment, 3))));
+        }
+    return m > 0 ? m : 1;
+}
+
+static double vdiff(const double *a, const double *b)
+{
+    return fmax(fabs(a[0] - b[0]), fmax(fabs(a[1] - b[1]), fabs(a[2] - b[2])));
+}
+
+/* The structured solver's friction iterations move the ideal solution by the
+   friction alone (gx_structured_friction); the dense one solves each
+   iteration's b afresh. Every iteration of the history must agree. */
+static void test_dense_and_structured_friction_agree(void **state)
+{
+    (void)state;
+    gx_solution *sd = gx_solution_new(), *ss = gx_solution_new();
+    int compared = 0, iterations = 0;
+    double worst = 0;
+    for (uint64_t seed = 1; seed <= 200; seed++) {
+        gx_system_def def;
+        random_friction_system(seed, 1 + (size_t)(seed % 12), seed % 3 == 0 ? 0.8 : 0.25, &def);
+        def.options.friction_method = seed % 2 ? GX_FRICTION_ACCELERATED : GX_FRICTION_FIXED_POINT;
+        def.options.friction_max_iterations = 6;
+        def.options.solver = GX_SOLVER_DENSE;
+        gx_system *sysd = solve_ok(&def, sd);
+        def.options.solver = GX_SOLVER_STRUCTURED;
+        gx_system *syss = solve_ok(&def, ss);
+        assert_int_equal(ss->diagnostics.solver, GX_SOLVER_STRUCTURED);
+        /* a stick/slip test at its threshold may go either way in the last bit */
+        if (sd->friction.rounds == ss->friction.rounds && sd->friction.n_history == ss->friction.n_history) {
+            double scale = hist_scale(sd), rel = 0;
+            for (size_t k = 0; k < sd->friction.n_history; k++) {
+                const gx_iteration *a = &sd->friction.history[k], *b = &ss->friction.history[k];
+                for (size_t j = 0; j < sd->n_joints; j++) {
+                    const gx_history_joint *x = &a->joints[j], *y = &b->joints[j];
+                    rel = fmax(rel, fmax(fmax(vdiff(x->force, y->force), vdiff(x->moment, y->moment)),
+                                         fmax(vdiff(x->friction_force, y->friction_force),
+                                              vdiff(x->friction_moment, y->friction_moment))) / scale);
+                }
+                CLOSE(b->min_delta_z, a->min_delta_z,
+                      1e-10 * fmax(1.0, sd->diagnostics.condition_estimate / 1e4) * fmax(1.0, fabs(a->min_delta_z)));
+                iterations++;
+            }
+            for (size_t j = 0; j < sd->n_joints; j++)
+                rel = fmax(rel, fmax(vdiff(sd->joints[j].force, ss->joints[j].force),
+                                     vdiff(sd->joints[j].moment, ss->joints[j].moment)) / scale);
+            /* 1e-12 where the (dense, LAPACK) estimate is below 1e4, a digit
+               lost per factor of 10 above (issue 5's rule for the ideal
+               joints), with room for the iterations' own rounding */
+            double cond = sd->diagnostics.condition_estimate, tol = 1e-12 * fmax(1.0, cond / 1e4);
+            if (getenv("DBG")) printf("seed %llu cond %.3g rel %.3g ratio %.3g\n", (unsigned long long)seed, cond, rel, rel / tol);
+            if (rel > tol)
+                fail_msg("seed %llu: dense and structured friction iterations differ by %.3g (relative; condition "
+                         "estimate %.3g)", (unsigned long long)seed, rel, cond);
+            worst = fmax(worst, rel / tol);
+            compared++;
+        }
+        gx_system_free(sysd);
+        gx_system_free(syss);
+        tl_system_def_free(&def);
+    }
+    print_message("dense vs structured with friction: %d systems, %d iterations compared, largest difference %.3g "
+                  "of the tolerance\n", compared, iterations, worst);
+    assert_true(compared >= 180);
+    assert_true(iterations >= 1000);
+    gx_solution_free(sd);
+    gx_solution_free(ss);
+}
+
 static void test_history(void **state)
 {
     (void)state;
@@ -883,6 +962,7 @@ int main(void)
         cmocka_unit_test(test_max_iterations_two),
         cmocka_unit_test(test_methods_agree_random),
         cmocka_unit_test(test_history),
+        cmocka_unit_test(test_dense_and_structured_friction_agree),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
