@@ -277,12 +277,66 @@ static void test_extreme_mass_ratios_are_accurate_or_say_so(void **state)
     assert_int_equal(silent, 0);
 }
 
+/* A number from a "key value" line of a /proc file, or -1. */
+static long proc_number(const char *path, const char *key)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) return -1;
+    char line[256];
+    long v = -1;
+    size_t n = strlen(key);
+    while (fgets(line, sizeof line, f))
+        if (!strncmp(line, key, n) && (line[n] == ' ' || line[n] == ':' || line[n] == '\t')) {
+            v = strtol(line + n + 1 + strspn(line + n + 1, " \t:"), NULL, 10);
+            break;
+        }
+    fclose(f);
+    return v;
+}
+
+/* The solver's large arrays ask for transparent huge pages (work.c): where the
+   kernel grants them on request only ([madvise]), a 50,000-load solve must end
+   up holding some, or the kernel must have tried and fallen back (counted in
+   /proc/vmstat). [always] or [never], or no /proc: nothing to tell apart. */
+static void test_large_work_arrays_ask_for_huge_pages(void **state)
+{
+    (void)state;
+    char mode[128] = "";
+    FILE *f = fopen("/sys/kernel/mm/transparent_hugepage/enabled", "r");
+    if (f) {
+        if (!fgets(mode, sizeof mode, f)) mode[0] = 0;
+        fclose(f);
+    }
+    if (!strstr(mode, "[madvise]")) {
+        print_message("transparent huge pages: %s; not checked\n", mode[0] ? mode : "unknown");
+        skip();
+    }
+    long before = proc_number("/proc/self/smaps_rollup", "AnonHugePages");
+    long tried = proc_number("/proc/vmstat", "thp_fault_alloc") + proc_number("/proc/vmstat", "thp_fault_fallback");
+    gx_system_def def;
+    tl_random_system(424242, 50000, NULL, &def);
+    def.options.solver = GX_SOLVER_STRUCTURED;
+    gx_system *sys = tl_system_new_ok(&def);
+    gx_solution *sol = gx_solution_new();
+    tl_solve_ok(sys, sol);
+    long after = proc_number("/proc/self/smaps_rollup", "AnonHugePages");
+    long tried_after =
+        proc_number("/proc/vmstat", "thp_fault_alloc") + proc_number("/proc/vmstat", "thp_fault_fallback");
+    print_message("AnonHugePages %ld -> %ld kB; huge page faults tried (system-wide) %ld -> %ld\n", before, after,
+                  tried, tried_after);
+    assert_true(after > before || tried_after > tried);
+    gx_solution_free(sol);
+    gx_system_free(sys);
+    tl_system_def_free(&def);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hundred_thousand_loads_on_a_heavy_carrier_keep_their_constraints),
         cmocka_unit_test(test_hundred_thousand_loads_on_a_light_carrier_are_accurate_or_say_so),
         cmocka_unit_test(test_extreme_mass_ratios_are_accurate_or_say_so),
+        cmocka_unit_test(test_large_work_arrays_ask_for_huge_pages),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
