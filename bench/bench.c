@@ -385,6 +385,8 @@ int main(int argc, char **argv)
         printf("%.3e s per solve (refinement steps %d, residual %.2e, condition estimate %.3g)\n",
                (now() - t0) / (double)k, sol->diagnostics.refinement_steps, sol->diagnostics.residual,
                sol->diagnostics.condition_estimate);
+        for (size_t w = 0; w < sol->n_warnings; w++)
+            printf("warning %s: %s\n", sol->warnings[w].code, sol->warnings[w].message);
         gx_solution_free(sol);
         gx_system_free(sys);
         free_def(&d);

@@ -22,9 +22,6 @@
 #include "pole.h"
 
 #include <float.h>
-
-/* Hager sharpens the bound where it nears the warnings (report.c: 4.5e8, 1e12) */
-#define COND_SHARPEN 1e8
 #include <stdio.h>
 #include <lapacke.h>
 #include <stdlib.h>
@@ -581,21 +578,30 @@ static double inv_norm1_hager(gx_factor *F, const struct gx_system *sys, const g
 
 double gx_condition_estimate(gx_factor *F, const struct gx_system *sys, const gx_layout *L)
 {
+    (void)sys;
+    F->sharpened = 0;
     if (L->n_rows == 0) return F->cond = 1.0;
     if (F->kind == GX_SOLVER_DENSE) return F->cond;
     /* A ⪰ D (the carrier's term is positive semidefinite), so ‖A⁻¹‖₂ ≤ max trace(D_i⁻¹):
        with the row-sum bound of ‖A‖ an upper bound of the condition, O(L) and
        nearly free. It overshoots when the carrier is light next to its loads;
-       where it is large enough to matter, Hager's estimate (a few solves) sharpens it. */
-    F->cond = F->anorm * F->dinv_bound;
-    if (F->cond > COND_SHARPEN) {
-        /* rare (near the warnings), so its two vectors are not kept with the work */
-        double *tmp = malloc(2 * L->n_rows * sizeof *tmp);
-        if (tmp) {
-            double hager = F->anorm * inv_norm1_hager(F, sys, L, tmp, tmp + L->n_rows);
-            if (hager < F->cond) F->cond = hager;
-            free(tmp);
-        }
+       gx_condition_sharpen tightens it where that matters. */
+    return F->cond = F->anorm * F->dinv_bound;
+}
+
+/* Hager's estimate of ‖A⁻¹‖₁ (five to ten solves: more sweeps than the solve
+   itself) in place of the bound, where the bound is worse. The caller asks
+   only where the bound would raise a warning. */
+double gx_condition_sharpen(gx_factor *F, const struct gx_system *sys, const gx_layout *L)
+{
+    if (F->kind == GX_SOLVER_DENSE || F->sharpened || L->n_rows == 0) return F->cond;
+    F->sharpened = 1;
+    /* rare (near the warnings), so its two vectors are not kept with the work */
+    double *tmp = malloc(2 * L->n_rows * sizeof *tmp);
+    if (tmp) {
+        double hager = F->anorm * inv_norm1_hager(F, sys, L, tmp, tmp + L->n_rows);
+        if (hager < F->cond) F->cond = hager;
+        free(tmp);
     }
     return F->cond;
 }

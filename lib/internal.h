@@ -80,6 +80,7 @@ typedef struct gx_factor {
     double *hbuf;               /* H and 𝓜₀⁻¹Hᵀ while A is formed: 12 rows */
     size_t cap_hbuf;
     double anorm, rcond, min_pivot, cond;
+    int sharpened;              /* structured: cond is Hager's, not only the bound */
     double dinv_bound;          /* structured: max_i trace(D_i⁻¹) = max_i trace(P_i) */
     size_t cap_P, cap_pb, cap_pg, cap_ball, cap_A;
 } gx_factor;
@@ -183,6 +184,7 @@ void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_
 void gx_structured_refine(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
                           const double *Qf, const double *r, double *x, double *q, double *xs);
 double gx_condition_estimate(gx_factor *F, const struct gx_system *sys, const gx_layout *L);
+double gx_condition_sharpen(gx_factor *F, const struct gx_system *sys, const gx_layout *L);
 void gx_factor_free(gx_factor *F);
 
 /* solve.c: one configuration */

@@ -199,9 +199,14 @@ double gx_energy_s(const struct gx_system *sys, const double *q)
 /* ½ bᵀx, ½ xᵀAx, ‖Ax − b‖/‖b‖, the backward error and max |J q̈ + c| of the
    state in w, from the sums of its last residual pass (Ax − b = J q̈ + c,
    since q̈ = a + 𝓜⁻¹Jᵀx). */
-static void fill_diagnostics(const struct gx_system *sys, const struct gx_work *w, gx_diagnostics *d)
+/* Would config_warnings warn of this condition estimate? */
+static int would_warn(double cond, double berr)
 {
-    (void)sys;
+    return cond > COND_WARN || cond * fmax(berr, DBL_EPSILON) > FWD_WARN;
+}
+
+static void fill_diagnostics(const struct gx_system *sys, struct gx_work *w, gx_diagnostics *d)
+{
     size_t n = w->lay.n_rows;
     double bx = w->res.bx, rx = w->res.rx, res = w->res.rr, bn = w->res.bb, xn = w->res.xx, viol = w->res.viol;
     d->constraint_rows = (int)n;
@@ -210,6 +215,9 @@ static void fill_diagnostics(const struct gx_system *sys, const struct gx_work *
     d->residual = bn > 0 ? sqrt(res / bn) : sqrt(res);
     double den = (n ? w->fac.anorm : 0) * sqrt(xn) + sqrt(bn);
     d->backward_error = den > 0 ? sqrt(res) / den : sqrt(res);
+    /* the structured solver's estimate is a bound, sharpened (at the cost of
+       several solves) only where the bound alone would warn */
+    if (would_warn(w->cond, d->backward_error)) w->cond = gx_condition_sharpen(&w->fac, sys, &w->lay);
     d->constraint_violation = viol;
     d->condition_estimate = w->cond;
     d->smallest_pivot = n ? w->fac.min_pivot : 0.0;
