@@ -196,15 +196,15 @@ double gx_energy_s(const struct gx_system *sys, const double *q)
     return S;
 }
 
-/* ½ bᵀx, ½ xᵀAx, ‖Ax − b‖/‖b‖, the backward error and max |J q̈ + c| of the
-   state in w, from the sums of its last residual pass (Ax − b = J q̈ + c,
-   since q̈ = a + 𝓜⁻¹Jᵀx). */
 /* Would config_warnings warn of this condition estimate? */
 static int would_warn(double cond, double berr)
 {
     return cond > COND_WARN || cond * fmax(berr, DBL_EPSILON) > FWD_WARN;
 }
 
+/* ½ bᵀx, ½ xᵀAx, ‖Ax − b‖/‖b‖, the backward error and max |J q̈ + c| of the
+   state in w, from the sums of its last residual pass (Ax − b = J q̈ + c,
+   since q̈ = a + 𝓜⁻¹Jᵀx). */
 static void fill_diagnostics(const struct gx_system *sys, struct gx_work *w, gx_diagnostics *d)
 {
     size_t n = w->lay.n_rows;
