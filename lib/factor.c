@@ -549,14 +549,14 @@ static size_t argmax_abs(const double *x, size_t n)
 /* ‖A⁻¹‖₁ by Hager's method (Higham's variant, A symmetric so A⁻ᵀ = A⁻¹):
    a lower bound, almost always exact, at a few O(L) solves. */
 static double inv_norm1_hager(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x,
-                              double *y)
+                              double *y, double cap)
 {
     size_t n = L->n_rows;
     for (size_t k = 0; k < n; k++) x[k] = 1.0 / (double)n;
     gx_factor_solve(F, sys, L, x);
     double est = norm1(x, n);
     size_t j = 0;
-    for (int it = 0; it < 4; it++) {
+    for (int it = 0; it < 4 && est < cap; it++) {
         for (size_t k = 0; k < n; k++) y[k] = x[k] >= 0 ? 1.0 : -1.0;
         gx_factor_solve(F, sys, L, y);
         size_t jn = argmax_abs(y, n);
@@ -569,6 +569,8 @@ static double inv_norm1_hager(gx_factor *F, const struct gx_system *sys, const g
         if (e2 <= est) break;
         est = e2;
     }
+    /* the estimate only grows: once at the cap, nothing below it can come */
+    if (est >= cap) return est;
     /* Higham's extra test vector guards against the method's rare failures */
     for (size_t k = 0; k < n; k++) y[k] = ((k & 1) ? -1.0 : 1.0) * (1.0 + (double)k / (double)(n > 1 ? n - 1 : 1));
     gx_factor_solve(F, sys, L, y);
@@ -599,7 +601,9 @@ double gx_condition_sharpen(gx_factor *F, const struct gx_system *sys, const gx_
     /* rare (near the warnings), so its two vectors are not kept with the work */
     double *tmp = malloc(2 * L->n_rows * sizeof *tmp);
     if (tmp) {
-        double hager = F->anorm * inv_norm1_hager(F, sys, L, tmp, tmp + L->n_rows);
+        /* Hager only ever raises its estimate: where it reaches the bound it
+           cannot beat it, and stops (10⁶ loads: after its first solve) */
+        double hager = F->anorm * inv_norm1_hager(F, sys, L, tmp, tmp + L->n_rows, F->cond / F->anorm);
         if (hager < F->cond) F->cond = hager;
         free(tmp);
     }
