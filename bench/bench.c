@@ -2,8 +2,8 @@
  *   - solve time without JSON, dense and structured, L = 1 .. 10^6
  *   - the same with 5 friction iterations
  *   - heap held by the system and its solution, per load
- *   - the Soyuz-like example: decode / solve / encode shares
- * Usage: bench [--quick] [--max-loads N] [--soyuz FILE]
+ *   - the Soyuz-like example: decode / solve / encode shares, and its solve with friction
+ * Usage: bench [--quick] [--max-loads N] [--soyuz FILE] [--soyuz-only]
  *        bench --profile L K [friction]   (K structured solves of the L-load system, with the
  *                                          5 friction iterations of the table; for perf/callgrind)
  *        bench --profile-file FILE K  (K solves of a request document's system)
@@ -14,6 +14,7 @@
 #include "gaussrx.h"
 
 #include <malloc.h>
+#include <jansson.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -360,10 +361,56 @@ static void soyuz_shares(const char *path)
     free(json);
 }
 
+/* The Soyuz-like example with Coulomb friction in its four ball joints (μ 0.1,
+   r_f 0.2 m) and each booster spinning 0.3 rad/s about its axis relative to the
+   core, so that the turning channels slip and five fixed-point iterations are
+   five solves: issue 5's "with five friction iterations" target, in-process. */
+static void soyuz_friction(const char *path)
+{
+    json_error_t je;
+    json_t *root = json_load_file(path, 0, &je);
+    if (!root) { fprintf(stderr, "%s: %s\n", path, je.text); return; }
+    json_t *w0 = json_object_get(json_object_get(root, "carrier"), "angular_velocity");
+    size_t i;
+    json_t *load;
+    json_array_foreach(json_object_get(root, "loads"), i, load) {
+        double w[3];
+        for (int k = 0; k < 3; k++) w[k] = w0 ? json_number_value(json_array_get(w0, (size_t)k)) : 0.0;
+        w[0] += 0.3;   /* identity orientations: own axes are the core's */
+        json_object_set_new(load, "angular_velocity", json_pack("[fff]", w[0], w[1], w[2]));
+        json_object_set_new(json_object_get(load, "joint"), "friction",
+                            json_pack("{s:f,s:f}", "coefficient", 0.1, "radius", 0.2));
+    }
+    json_object_set_new(root, "options",
+                        json_pack("{s:{s:s,s:i,s:f}}", "friction", "method", "fixed_point", "max_iterations", 5,
+                                  "tolerance", 1e-300));
+    char *text = json_dumps(root, JSON_COMPACT);
+    json_decref(root);
+    gx_limits lim = {0};
+    gx_error err;
+    gx_system *sys = text ? gx_decode(text, strlen(text), &lim, &err) : NULL;
+    free(text);
+    if (!sys) { fprintf(stderr, "soyuz with friction: %s at %s\n", err.message, err.pointer); return; }
+    gx_solution *sol = gx_solution_new();
+    enum { REPS = 21 };
+    double t[REPS];
+    const int K = 20000;
+    for (int r = 0; r < REPS; r++) {
+        double t0 = now();
+        for (int k = 0; k < K; k++) gx_solve(sys, sol, NULL);
+        t[r] = (now() - t0) / K;
+    }
+    qsort(t, REPS, sizeof *t, cmp);
+    printf("  with friction in the 4 ball joints, 5 fixed-point iterations (%d ran, history recorded): %.3f us\n",
+           sol->friction.iterations, 1e6 * t[REPS / 2]);
+    gx_system_free(sys);
+    gx_solution_free(sol);
+}
+
 int main(int argc, char **argv)
 {
     size_t max_loads = 1000000;
-    int quick = 0;
+    int quick = 0, soyuz_only = 0;
     const char *soyuz = "examples/soyuz.json";
     if (argc == 4 && !strcmp(argv[1], "--emit")) {
         gx_system_def d = make_system(strtoul(argv[2], NULL, 10), 0);
@@ -413,6 +460,12 @@ int main(int argc, char **argv)
         if (!strcmp(argv[i], "--quick")) quick = 1;
         else if (!strcmp(argv[i], "--max-loads") && i + 1 < argc) max_loads = strtoul(argv[++i], NULL, 10);
         else if (!strcmp(argv[i], "--soyuz") && i + 1 < argc) soyuz = argv[++i];
+        else if (!strcmp(argv[i], "--soyuz-only")) soyuz_only = 1;
+    }
+    if (soyuz_only) {
+        soyuz_shares(soyuz);
+        soyuz_friction(soyuz);
+        return 0;
     }
     static const size_t sizes[] = {1, 4, 16, 64, 256, 1024, 4096, 16384, 65536, 262144, 1000000};
     printf("gaussrx %s bench: medians of repeated runs in one process (seconds per solve)\n", GX_VERSION);
@@ -449,5 +502,6 @@ int main(int argc, char **argv)
         }
     if (m >= 2) printf("structured time ~ L^%.3f over L >= 256\n", (m * sxy - sx * sy) / (m * sxx - sx * sx));
     soyuz_shares(soyuz);
+    soyuz_friction(soyuz);
     return 0;
 }
