@@ -5,7 +5,8 @@
  *   - the Soyuz-like example: decode / solve / encode shares, and its solve with friction
  * Usage: bench [--quick] [--max-loads N] [--soyuz FILE] [--soyuz-only]
  *        bench --profile L K [friction]   (K structured solves of the L-load system, with the
- *                                          5 friction iterations of the table; for perf/callgrind)
+ *                                          5 friction iterations of the table; for perf/callgrind;
+ *                                          the time printed is that of solves 2..K)
  *        bench --profile-file FILE K  (K solves of a request document's system)
  *        bench --emit L FILE     (the L-load system as a request document)
  * With build/peer/simbody_peer built (make test-peer), the table also times
@@ -427,11 +428,17 @@ int main(int argc, char **argv)
         gx_system *sys = gx_system_new(&d, &err);
         gx_solution *sol = gx_solution_new();
         long k = strtol(argv[3], NULL, 10);
+        /* the first solve grows the solution's memory (page faults): timed apart */
         double t0 = now();
-        for (long i = 0; i < k; i++) gx_solve(sys, sol, NULL);
-        printf("%.3e s per solve (refinement steps %d, residual %.2e, condition estimate %.3g)\n",
-               (now() - t0) / (double)k, sol->diagnostics.refinement_steps, sol->diagnostics.residual,
-               sol->diagnostics.condition_estimate);
+        gx_solve(sys, sol, NULL);
+        double first = now() - t0;
+        t0 = now();
+        for (long i = 1; i < k; i++) gx_solve(sys, sol, NULL);
+        double warm = k > 1 ? (now() - t0) / (double)(k - 1) : first;
+        printf("%.3e s per solve (refinement steps %d, residual %.2e, condition estimate %.3g; the first solve "
+               "%.3e s)\n",
+               warm, sol->diagnostics.refinement_steps, sol->diagnostics.residual,
+               sol->diagnostics.condition_estimate, first);
         for (size_t w = 0; w < sol->n_warnings; w++)
             printf("warning %s: %s\n", sol->warnings[w].code, sol->warnings[w].message);
         gx_solution_free(sol);

@@ -598,14 +598,14 @@ double gx_condition_sharpen(gx_factor *F, const struct gx_system *sys, const gx_
 {
     if (F->kind == GX_SOLVER_DENSE || F->sharpened || L->n_rows == 0) return F->cond;
     F->sharpened = 1;
-    /* rare (near the warnings), so its two vectors are not kept with the work */
-    double *tmp = malloc(2 * L->n_rows * sizeof *tmp);
+    /* its two vectors are kept once needed: a system that sharpens once (10⁶
+       loads: 96 MB) sharpens at every solve, and fresh pages cost 15 % there */
+    double *tmp = GROW(F->hv, F->cap_hv, 2 * L->n_rows) ? NULL : F->hv;
     if (tmp) {
         /* Hager only ever raises its estimate: where it reaches the bound it
            cannot beat it, and stops (10⁶ loads: after its first solve) */
         double hager = F->anorm * inv_norm1_hager(F, sys, L, tmp, tmp + L->n_rows, F->cond / F->anorm);
         if (hager < F->cond) F->cond = hager;
-        free(tmp);
     }
     return F->cond;
 }
@@ -615,6 +615,7 @@ void gx_factor_free(gx_factor *F)
     free(F->P);
     free(F->pb);
     free(F->pg);
+    free(F->hv);
     free(F->ball);
     free(F->A);
     free(F->hbuf);

@@ -83,6 +83,8 @@ typedef struct gx_factor {
     int sharpened;              /* structured: cond is Hager's, not only the bound */
     double dinv_bound;          /* structured: max_i trace(D_i⁻¹) = max_i trace(P_i) */
     size_t cap_P, cap_pb, cap_pg, cap_ball, cap_A;
+    double *hv;                 /* Hager's two vectors (rows each), once a solve sharpened */
+    size_t cap_hv;
 } gx_factor;
 
 /* What the last residual pass saw: r = b − Ax = −(J q̈ + c), with b and x. */
