@@ -11,10 +11,10 @@
 #define HUGE_PAGE ((uintptr_t)2 << 20)
 
 /* Past a few MiB, every sweep over the loads walks the page tables once per
-   4 KiB of each of its arrays (huge pages made 10⁵–10⁶ loads 1.2–1.35×
-   faster). Where the kernel gives transparent huge pages on request (its
-   "madvise" mode, Debian's default), the whole 2 MiB pages inside the block
-   are asked for. A hint only: an old kernel or a failure changes nothing. */
+   4 KiB of each of its arrays (10⁶ loads, warm: 1.1× faster with huge pages;
+   a first solve gains more, having fewer pages to fault in). Where the kernel
+   gives transparent huge pages on request (its "madvise" mode, Debian's
+   default), the whole 2 MiB pages inside the block are asked for. A hint only: an old kernel or a failure changes nothing. */
 void gx_advise_huge(void *p, size_t bytes)
 {
 #ifdef MADV_HUGEPAGE
