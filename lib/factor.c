@@ -413,13 +413,12 @@ void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_
     for (size_t i = 0; i < sys->n; i++) {
         const gx_load *ld = &sys->loads[i];
         if (!ld->has_friction || !lay_rows(L, i)) continue;
-        double d[6], t[3], c[6], *pd = F->pg + 6 * i;
-        const double *P = Pf + 3 * i, *Q = Qf + 3 * i;
-        v3_cross(t, ld->rho, P);
-        v3_add(t, t, Q);
-        m3_mul_v(d + 3, ld->invI, t);
+        /* δ_i as gx_xi has it: the friction's own acceleration at the pole */
+        double W[6], d[6], t[3], c[6], *pd = F->pg + 6 * i;
+        v3_set(W, Pf + 3 * i);
+        v3_set(W + 3, Qf + 3 * i);
+        gx_wrench_acc(ld, W, d, d + 3);
         v3_cross(t, d + 3, ld->rho);
-        v3_scale(d, ld->inv_m, P);
         v3_add(d, d, t);
         pmv(F, i, d, pd);
         gx_psit(ld->r0, pd, c);
@@ -578,9 +577,8 @@ static double inv_norm1_hager(gx_factor *F, const struct gx_system *sys, const g
     return alt > est ? alt : est;
 }
 
-double gx_condition_estimate(gx_factor *F, const struct gx_system *sys, const gx_layout *L)
+double gx_condition_estimate(gx_factor *F, const gx_layout *L)
 {
-    (void)sys;
     F->sharpened = 0;
     if (L->n_rows == 0) return F->cond = 1.0;
     if (F->kind == GX_SOLVER_DENSE) return F->cond;

@@ -71,6 +71,17 @@ static inline void gx_psit(const double *r0, const double *w, double *out)
     v3_add(out + 3, w + 3, t);
 }
 
+/* What the wrench w at the pole alone does to the load: its centre's
+   acceleration lin = w/m and ω̇ = I⁻¹(ρ × w + w_ang). */
+static inline void gx_wrench_acc(const gx_load *ld, const double *w, double *lin, double *ang)
+{
+    double t[3];
+    v3_cross(t, ld->rho, w);
+    v3_add(t, t, w + 3);
+    m3_mul_v(ang, ld->invI, t);
+    v3_scale(lin, ld->inv_m, w);
+}
+
 /* ξ_i = J_i a_f + c_i over all six directions: how the pole would part if
    the joint let go, with friction (P, Q at the pole, or none) on the load and
    the carrier's free acceleration a0 (friction on it included). b_i = −S_i ξ_i. */
@@ -80,12 +91,12 @@ static inline void gx_xi(const gx_load *ld, const double *a0, const double *P, c
     v3_set(al, ld->a_lin);
     v3_set(aw, ld->a_ang);
     if (P) {
-        double u[3];
-        v3_axpy(al, ld->inv_m, P);
-        v3_cross(t, ld->rho, P);
-        v3_add(t, t, Q);
-        m3_mul_v(u, ld->invI, t);
-        v3_add(aw, aw, u);
+        double W[6], fl[3], fw[3];
+        v3_set(W, P);
+        v3_set(W + 3, Q);
+        gx_wrench_acc(ld, W, fl, fw);
+        v3_add(al, al, fl);
+        v3_add(aw, aw, fw);
     }
     v3_cross(t, aw, ld->rho);
     v3_add(xi, al, t);
@@ -138,12 +149,9 @@ static inline void gx_wrench(const struct gx_system *sys, const gx_layout *L, si
    included; the carrier takes −Ψᵀw (accumulated in f0). */
 static inline void gx_push(const gx_load *ld, const double *w, double *qi, double *f0)
 {
-    double t[3], c[6];
-    v3_cross(t, ld->rho, w);
-    v3_add(t, t, w + 3);
-    m3_mul_v(qi + 3, ld->invI, t);
+    double c[6];
+    gx_wrench_acc(ld, w, qi, qi + 3);
     v3_add(qi + 3, qi + 3, ld->a_ang);
-    v3_scale(qi, ld->inv_m, w);
     v3_add(qi, qi, ld->a_lin);
     gx_psit(ld->r0, w, c);
     for (int k = 0; k < 6; k++) f0[k] -= c[k];

@@ -261,7 +261,7 @@ static int factor_layout(const struct gx_system *sys, struct gx_work *w, gx_erro
     w->b_ideal = 1;
     w->b_fric = 0;
     w->have_zero = 0;
-    w->cond = gx_condition_estimate(&w->fac, sys, L);
+    w->cond = gx_condition_estimate(&w->fac, L);
     return 0;
 }
 
