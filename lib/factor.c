@@ -255,6 +255,12 @@ static inline void rhs_load(const gx_factor *F, size_t i, const gx_load *ld, con
     for (int k = 0; k < 6; k++) t[k] -= c[k];
 }
 
+static void carrier_solve(const gx_factor *F, double *u)
+{
+    fwd_small(F->LK, 6, 6, u);
+    bwd_small(F->LK, 6, 6, u);
+}
+
 /* One sweep: the layout's rows (its marks are set), P_i, K, the bounds of the
    condition estimate and, when b is given, the right-hand side without
    friction (the first solve of a layout). */
@@ -325,6 +331,8 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
         gx_fail(err, GX_ILL_CONDITIONED, "", "the carrier's effective inertia cannot be factored in double precision");
         return -1;
     }
+    memcpy(F->u0, F->t, sizeof F->t);
+    carrier_solve(F, F->u0);
     r0max = sqrt(r0max);
     for (int k = 0; k < 3; k++) {
         anorm += s[k] * sys->inv_m0;
@@ -344,26 +352,23 @@ static inline const double (*dual_rows(const struct gx_system *sys, const gx_lay
     return (const double (*)[3])(sys->loads[i].dual ? L->ed[L->off[i]] : L->e[L->off[i]]);
 }
 
-static void carrier_solve(const gx_factor *F, double *u)
-{
-    fwd_small(F->LK, 6, 6, u);
-    bwd_small(F->LK, 6, 6, u);
-}
 
 /* x_i = Ẽ_i (base_i + P_i Ψ_i u − corr_i) (add: x_i += that; corr_i only on
    loads with friction, when given), and what follows from x in the same sweep:
-   every joint's R, M (xs) and the accelerations q̈. */
+   every joint's R, M (xs), the accelerations q̈ unless q is NULL (a friction
+   iteration needs only the joints), and with dz the least constraint min ΔZ
+   as gx_min_delta_z has it (the history's, at no sweep of its own). */
 static void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
                        const double *Qf, const double *base, const double *corr, const double *u, int add,
-                       double *x, double *q, double *xs)
+                       double *x, double *q, double *xs, double *dz)
 {
-    double f0[6];
+    double f0[6], z0f[6] = {0, 0, 0, 0, 0, 0}, z = 0;
     gx_psum fs;
     gx_ps_init(&fs, 6);
     for (size_t i = 0; i < sys->n; i++) {
         const gx_load *ld = &sys->loads[i];
         int n = lay_rows(L, i);
-        double W[6], *qi = q + 6 * (i + 1);
+        double W[6];
         if (n) {
             double pu[6], Pu[6], dx[6], *xi = x + L->off[i];
             gx_psi(ld->r0, u, pu);
@@ -379,10 +384,14 @@ static void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx
             }
         }
         gx_wrench(sys, L, i, x, W, xs + 6 * i);
+        if (dz) z += gx_load_delta_z(ld, W, z0f);
+        if (!q) continue;
         if (Pf) { v3_add(W, W, Pf + 3 * i); v3_add(W + 3, W + 3, Qf + 3 * i); }
-        gx_push(ld, W, qi, fs.cur);
+        gx_push(ld, W, q + 6 * (i + 1), fs.cur);
         gx_ps_next(&fs);
     }
+    if (dz) *dz = z + gx_carrier_delta_z(sys, z0f);
+    if (!q) return;
     gx_ps_total(&fs, f0);
     gx_carrier_acc(sys, f0, q);
 }
@@ -391,44 +400,62 @@ static void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx
 void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
                         const double *Qf, double *x, double *q, double *xs)
 {
-    double u[6];
-    memcpy(u, F->t, sizeof u);
-    carrier_solve(F, u);
-    back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, u, 0, x, q, xs);
+    back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, F->u0, 0, x, q, xs, NULL);
 }
 
-/* The solve at friction (P, Q) on the loads and f0 on the carrier, from the
-   ideal right-hand side the factor pass left: x is affine in the friction, and
-   ξ_i moves by δ_i − Ψ_i Δa0 (δ_i from load i's own friction, Δa0 = 𝓜₀⁻¹ f0
-   the carrier's), so t moves by f0 + Σ Ψ_iᵀ P_i δ_i − (K − 𝓜₀) Δa0 and
-   u + Δa0 = K⁻¹(t + f0 + Σ Ψ_iᵀ P_i δ_i): one back sweep, with the P_i δ_i of
-   the loads with friction (in F->pg). The loads without friction, whatever
-   their number, cost nothing more than that sweep; b is left to the caller. */
-void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                            const double *Qf, const double *f0, double *x, double *q, double *xs)
+/* The solve at friction, from the ideal right-hand side the factor pass
+   left: x is affine in the friction, and ξ_i moves by δ_i − Ψ_i Δa0 (δ_i the
+   pole acceleration of load i's own friction (P, Q), Δa0 = 𝓜₀⁻¹ f0 the
+   carrier's, f0 = −Σ Ψ_iᵀ(P, Q)), so t moves by f0 + Σ Ψ_iᵀ P_i δ_i − (K − 𝓜₀) Δa0
+   and u + Δa0 = K⁻¹(t + f0 + Σ Ψ_iᵀ P_i δ_i). Within a round the friction is
+   N_i g_i, g_i fixed by the channels: so P_i δ_i = N_i p̂_i and u + Δa0 =
+   K⁻¹t + Σ N_i û_i, with p̂_i, û_i found once per round (below). An iteration
+   is then one back sweep, with the N_i p̂_i of the loads with friction (in
+   F->pg); the loads without friction, whatever their number, cost nothing
+   more than that sweep. b is left to the caller. */
+
+/* Load i's response to its unit friction wrench g (force, couple at the
+   pole): p̂ = P_i δ(g) and û = K⁻¹ Ψ_iᵀ(p̂ − g). */
+void gx_structured_unit_response(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i,
+                                 const double *g, double *ph, double *uh)
+{
+    const gx_load *ld = &sys->loads[i];
+    double d[6], t[3], c[6];
+    if (!lay_rows(L, i)) {
+        memset(ph, 0, 6 * sizeof *ph);
+        memset(uh, 0, 6 * sizeof *uh);
+        return;
+    }
+    gx_wrench_acc(ld, g, d, d + 3);
+    v3_cross(t, d + 3, ld->rho);
+    v3_add(d, d, t);
+    pmv(F, i, d, ph);
+    for (int k = 0; k < 6; k++) c[k] = ph[k] - g[k];
+    gx_psit(ld->r0, c, uh);
+    carrier_solve(F, uh);
+}
+
+/* x, xs at normals N (ph, uh from gx_structured_unit_response, 6 per load
+   with friction), q̈ too unless q is NULL, and min ΔZ with dz. */
+void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *N,
+                            const double *ph, const double *uh, const double *Pf, const double *Qf, double *x,
+                            double *q, double *xs, double *dz)
 {
     double u[6];
-    gx_psum ts;
-    gx_ps_init(&ts, 6);
+    gx_psum us;
+    gx_ps_init(&us, 6);
     for (size_t i = 0; i < sys->n; i++) {
-        const gx_load *ld = &sys->loads[i];
-        if (!ld->has_friction || !lay_rows(L, i)) continue;
-        /* δ_i as gx_xi has it: the friction's own acceleration at the pole */
-        double W[6], d[6], t[3], c[6], *pd = F->pg + 6 * i;
-        v3_set(W, Pf + 3 * i);
-        v3_set(W + 3, Qf + 3 * i);
-        gx_wrench_acc(ld, W, d, d + 3);
-        v3_cross(t, d + 3, ld->rho);
-        v3_add(d, d, t);
-        pmv(F, i, d, pd);
-        gx_psit(ld->r0, pd, c);
-        for (int k = 0; k < 6; k++) ts.cur[k] += c[k];
-        gx_ps_next(&ts);
+        if (!sys->loads[i].has_friction || !lay_rows(L, i)) continue;
+        double *pd = F->pg + 6 * i;
+        for (int k = 0; k < 6; k++) {
+            pd[k] = N[i] * ph[6 * i + k];
+            us.cur[k] += N[i] * uh[6 * i + k];
+        }
+        gx_ps_next(&us);
     }
-    gx_ps_total(&ts, u);
-    for (int k = 0; k < 6; k++) u[k] += F->t[k] + f0[k];
-    carrier_solve(F, u);
-    back_sweep(F, sys, L, Pf, Qf, F->pb, F->pg, u, 0, x, q, xs);
+    gx_ps_total(&us, u);
+    for (int k = 0; k < 6; k++) u[k] += F->u0[k];
+    back_sweep(F, sys, L, Pf, Qf, F->pb, F->pg, u, 0, x, q, xs, dz);
 }
 
 /* The first sweep of a solve for any right-hand side y (rows): P_i β_i into
@@ -458,7 +485,7 @@ void gx_structured_refine(gx_factor *F, const struct gx_system *sys, const gx_la
 {
     double u[6];
     forward_sweep(F, sys, L, r, u);
-    back_sweep(F, sys, L, Pf, Qf, F->pg, NULL, u, 1, x, q, xs);
+    back_sweep(F, sys, L, Pf, Qf, F->pg, NULL, u, 1, x, q, xs, NULL);
 }
 
 /* x ← A⁻¹ x for any right-hand side in x (Hager's condition estimate). */

@@ -286,6 +286,7 @@ int gx_friction_round(const struct gx_system *sys, struct gx_work *w, gx_round_r
 int gx_channels_update(const struct gx_system *sys, struct gx_work *w)
 {
     int changed = 0;
+    w->resp_valid = 0;   /* the directions may move */
     for (size_t i = 0; i < sys->n; i++) {
         const gx_load *ld = &sys->loads[i];
         if (!w->lay.held[i] || !ld->has_friction) continue;

@@ -74,6 +74,7 @@ typedef struct gx_factor {
     double *pg;                 /* the same for gx_factor_solve's (6) */
     unsigned char *ball;        /* per load: P_i has its translation block only */
     double t[6];                /* the carrier's right-hand side K v = t of the current b */
+    double u0[6];               /* K⁻¹ t: q̈_0 − a0 of the solution without friction */
     double K[36], LK[36];       /* carrier's effective inertia and its factor */
     /* dense */
     double *A;                  /* n×n, row-major; lower triangle holds the factor */
@@ -122,7 +123,12 @@ struct gx_work {
                                    ensure_b in solve.c does, when the residual needs it) */
     int have_zero;              /* x, q̈ are the current layout's solution without friction */
     int checked;                /* gx_refine has seen the current x */
+    int q_stale;                /* a structured friction iteration left q̈ behind x (gx_refine mends it) */
+    int dz_valid;               /* dz is min ΔZ at the current x (that iteration's sweep found it) */
+    double dz;
     double *Pf, *Qf;            /* friction force / couple on each load at its pole, 3 n */
+    double *ph, *uh;            /* structured: each load's response to its unit friction, 6 n */
+    int resp_valid;             /* ph, uh are those of the current factor and channels */
     double *dir_v, *dir_w;      /* channel directions, 3 n */
     unsigned char *kind_v, *kind_w;
     double *N;                  /* |R_i| of the last solve, n */
@@ -181,8 +187,11 @@ int gx_factor_build(gx_factor *F, const struct gx_system *sys, gx_layout *L, gx_
 void gx_factor_solve(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x);
 void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
                         const double *Qf, double *x, double *q, double *xs);
-void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                            const double *Qf, const double *f0, double *x, double *q, double *xs);
+void gx_structured_unit_response(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i,
+                                 const double *g, double *ph, double *uh);
+void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *N,
+                            const double *ph, const double *uh, const double *Pf, const double *Qf, double *x,
+                            double *q, double *xs, double *dz);
 void gx_structured_refine(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
                           const double *Qf, const double *r, double *x, double *q, double *xs);
 double gx_condition_estimate(gx_factor *F, const gx_layout *L);

@@ -11,8 +11,37 @@
 #define ZERO_IMPENDING 1e-12    /* m/s², rad/s² */
 #define MAX_ROUNDS 20
 
-/* Sliding F_f = −μ N û and turning M_f = −μ r_f N ŵ, for the channels that
-   slip; the carrier takes them back, which moves its free acceleration. */
+/* Joint i's friction at normal N: sliding F_f = −μ N û and turning
+   M_f = −μ r_f N ŵ, for the channels that slip. */
+static void joint_slip(const struct gx_system *sys, const struct gx_work *w, size_t i, double N, double *P,
+                       double *Q)
+{
+    const gx_load *ld = &sys->loads[i];
+    v3_zero(P);
+    v3_zero(Q);
+    if (!w->lay.held[i] || !ld->has_friction) return;
+    if (w->kind_v[i] == GX_CH_VELOCITY || w->kind_v[i] == GX_CH_IMPENDING)
+        v3_scale(P, -ld->mu * N, w->dir_v + 3 * i);
+    if (w->kind_w[i] == GX_CH_VELOCITY || w->kind_w[i] == GX_CH_IMPENDING)
+        v3_scale(Q, -ld->mu * ld->rf * N, w->dir_w + 3 * i);
+}
+
+/* The structured solver's per-round response to each joint's unit friction
+   (gx_structured_friction), once the round's factor and channels are set. */
+static void unit_responses(const struct gx_system *sys, struct gx_work *w)
+{
+    if (w->resp_valid) return;
+    for (size_t i = 0; i < sys->n; i++) {
+        if (!sys->loads[i].has_friction) continue;
+        double g[6];
+        joint_slip(sys, w, i, 1.0, g, g + 3);
+        gx_structured_unit_response(&w->fac, sys, &w->lay, i, g, w->ph + 6 * i, w->uh + 6 * i);
+    }
+    w->resp_valid = 1;
+}
+
+/* The friction at normals N; the carrier takes it back, which moves its free
+   acceleration. */
 void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const double *N)
 {
     gx_psum fs;
@@ -20,13 +49,8 @@ void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const do
     for (size_t i = 0; i < sys->n; i++, gx_ps_next(&fs)) {
         const gx_load *ld = &sys->loads[i];
         double *P = w->Pf + 3 * i, *Q = w->Qf + 3 * i;
-        v3_zero(P);
-        v3_zero(Q);
+        joint_slip(sys, w, i, N[i], P, Q);
         if (!w->lay.held[i] || !ld->has_friction) continue;
-        if (w->kind_v[i] == GX_CH_VELOCITY || w->kind_v[i] == GX_CH_IMPENDING)
-            v3_scale(P, -ld->mu * N[i], w->dir_v + 3 * i);
-        if (w->kind_w[i] == GX_CH_VELOCITY || w->kind_w[i] == GX_CH_IMPENDING)
-            v3_scale(Q, -ld->mu * ld->rf * N[i], w->dir_w + 3 * i);
         double W[6], c[6];
         v3_set(W, P);
         v3_set(W + 3, Q);
@@ -67,16 +91,27 @@ static void ensure_b(const struct gx_system *sys, struct gx_work *w)
    check, gx_refine too. A friction iteration leaves the check to the end of
    its round: its intermediate iterates need no refinement, and the residual
    pass would cost as much as the solve. The structured solver needs no b
-   (gx_structured_friction), so b is made only for the check. */
+   (gx_structured_friction), so b is made only for the check; nor does an
+   iteration need q̈, only the joints (and, for the history, min ΔZ), so
+   the accelerations wait for gx_refine at the end of the round. */
 int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w, int check)
 {
     gx_layout *L = &w->lay;
     gx_factor *F = &w->fac;
     size_t n = L->n_rows;
     const double *Pf = friction_P(w), *Qf = Pf ? w->Qf : NULL;
+    w->q_stale = w->dz_valid = 0;
     if (F->kind == GX_SOLVER_STRUCTURED) {
-        if (Pf) gx_structured_friction(F, sys, L, Pf, Qf, w->f0, w->x, w->q, w->xs);
-        else gx_structured_back(F, sys, L, NULL, NULL, w->x, w->q, w->xs);
+        if (Pf) {
+            unit_responses(sys, w);
+            int it = !check;
+            gx_structured_friction(F, sys, L, w->N, w->ph, w->uh, Pf, Qf, w->x, it ? NULL : w->q, w->xs,
+                                   it && w->record ? &w->dz : NULL);
+            w->q_stale = it;
+            w->dz_valid = it && w->record;
+        } else {
+            gx_structured_back(F, sys, L, NULL, NULL, w->x, w->q, w->xs);
+        }
     } else {
         ensure_b(sys, w);
         memcpy(w->x, w->b, n * sizeof *w->x);
@@ -99,6 +134,8 @@ void gx_refine(const struct gx_system *sys, struct gx_work *w)
     gx_factor *F = &w->fac;
     size_t n = L->n_rows;
     const double *Pf = friction_P(w), *Qf = Pf ? w->Qf : NULL;
+    if (w->q_stale) gx_apply(sys, L, w->x, Pf, Qf, w->q, w->xs);
+    w->q_stale = 0;
     ensure_b(sys, w);
     gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
     if (n == 0) return;
@@ -122,6 +159,7 @@ void gx_refine(const struct gx_system *sys, struct gx_work *w)
         }
         gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
         w->refinement_steps++;
+        w->dz_valid = 0;
     }
 }
 
@@ -206,7 +244,7 @@ void gx_record_iteration(const struct gx_system *sys, struct gx_work *w, int k, 
     it->iteration = k;
     it->has_relative_change = has_rel;
     it->relative_change = rel;
-    it->min_delta_z = gx_min_delta_z(sys, w, NULL);
+    it->min_delta_z = w->dz_valid ? w->dz : gx_min_delta_z(sys, w, NULL);
     it->joints = w->hist + (size_t)k * sys->n;
     size_t j = 0;
     for (size_t i = 0; i < sys->n; i++) {
@@ -231,6 +269,7 @@ void gx_project(const double *F, int nf, const double *v, double *out)
 static void channels_init(const struct gx_system *sys, struct gx_work *w, int *any_stuck)
 {
     *any_stuck = 0;
+    w->resp_valid = 0;
     for (size_t i = 0; i < sys->n; i++) {
         const gx_load *ld = &sys->loads[i];
         w->kind_v[i] = w->kind_w[i] = GX_CH_NONE;
@@ -261,6 +300,7 @@ static int factor_layout(const struct gx_system *sys, struct gx_work *w, gx_erro
     w->b_ideal = 1;
     w->b_fric = 0;
     w->have_zero = 0;
+    w->resp_valid = 0;
     w->cond = gx_condition_estimate(&w->fac, L);
     return 0;
 }

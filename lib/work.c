@@ -84,7 +84,7 @@ int gx_work_reserve(struct gx_work *w, const struct gx_system *sys)
     if (sys->any_friction && w->cap_fric < n) {
         size_t m = w->cap;
         if (GROW(w->Pf, 3 * m) || GROW(w->Qf, 3 * m) || GROW(w->dir_v, 3 * m) || GROW(w->dir_w, 3 * m) ||
-            GROW(w->N, m) || GROW(w->xs_prev, 6 * m))
+            GROW(w->N, m) || GROW(w->xs_prev, 6 * m) || GROW(w->ph, 6 * m) || GROW(w->uh, 6 * m))
             return -1;
         w->cap_fric = m;
     }
@@ -99,7 +99,7 @@ void gx_work_free(struct gx_work *w)
     free(L->off); free(L->held); free(L->stick_v); free(L->stick_w); free(L->ntr); free(L->nro); free(L->ax); free(L->e); free(L->ed);
     gx_factor_free(&w->fac);
     free(w->held); free(w->x); free(w->b); free(w->r);
-    free(w->q); free(w->q_before); free(w->Pf); free(w->Qf);
+    free(w->q); free(w->q_before); free(w->Pf); free(w->Qf); free(w->ph); free(w->uh);
     free(w->dir_v); free(w->dir_w); free(w->kind_v); free(w->kind_w); free(w->N);
     free(w->xs); free(w->xs_prev); free(w->aa); free(w->fidx); free(w->iters); free(w->hist);
     memset(w, 0, sizeof *w);
