@@ -116,7 +116,8 @@ struct gx_work {
     double *xs;                 /* R, M of every joint at x (0 when not held), 6 n */
     gx_resid res;               /* of x */
     double a0f[6];              /* the carrier's free acceleration, friction on it included */
-    double f0[6];               /* the friction's wrench on the carrier (a0f = a0 + 𝓜₀⁻¹ f0) */
+    double f0[6];               /* the friction's wrench on the carrier (a0f = a0 + 𝓜₀⁻¹ f0); both
+                                   found by ensure_b (solve.c) */
     int fric_zero;              /* Pf, Qf are all zero (a0f = a0) */
     int b_ideal, b_fric;        /* b is that of no friction (the factor pass leaves it), or of
                                    the current friction (a structured solve does not write b:

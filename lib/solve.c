@@ -40,27 +40,32 @@ static void unit_responses(const struct gx_system *sys, struct gx_work *w)
     w->resp_valid = 1;
 }
 
-/* The friction at normals N; the carrier takes it back, which moves its free
-   acceleration. */
+/* The friction at normals N. What the carrier takes back (f0, a0f) waits
+   for ensure_b: a structured iteration has it in its unit responses. */
 void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const double *N)
+{
+    for (size_t i = 0; i < sys->n; i++) joint_slip(sys, w, i, N[i], w->Pf + 3 * i, w->Qf + 3 * i);
+    w->fric_zero = 0;
+    w->b_fric = 0;
+}
+
+/* The carrier's share of the friction: f0 = −Σ Ψ_iᵀ(P_i, Q_i) and its free
+   acceleration a0f = a0 + 𝓜₀⁻¹ f0. */
+static void friction_on_carrier(const struct gx_system *sys, struct gx_work *w)
 {
     gx_psum fs;
     gx_ps_init(&fs, 6);
     for (size_t i = 0; i < sys->n; i++, gx_ps_next(&fs)) {
         const gx_load *ld = &sys->loads[i];
-        double *P = w->Pf + 3 * i, *Q = w->Qf + 3 * i;
-        joint_slip(sys, w, i, N[i], P, Q);
         if (!w->lay.held[i] || !ld->has_friction) continue;
         double W[6], c[6];
-        v3_set(W, P);
-        v3_set(W + 3, Q);
+        v3_set(W, w->Pf + 3 * i);
+        v3_set(W + 3, w->Qf + 3 * i);
         gx_psit(ld->r0, W, c);
         for (int k = 0; k < 6; k++) fs.cur[k] -= c[k];
     }
     gx_ps_total(&fs, w->f0);
     gx_carrier_acc(sys, w->f0, w->a0f);
-    w->fric_zero = 0;
-    w->b_fric = 0;
 }
 
 void gx_friction_zero(const struct gx_system *sys, struct gx_work *w)
@@ -82,6 +87,7 @@ static void ensure_b(const struct gx_system *sys, struct gx_work *w)
 {
     if (w->fric_zero ? w->b_ideal : w->b_fric) return;
     const double *Pf = friction_P(w), *Qf = Pf ? w->Qf : NULL;
+    if (Pf) friction_on_carrier(sys, w);
     gx_rhs_rows(sys, &w->lay, w->a0f, Pf, Qf, w->b);
     w->b_ideal = w->fric_zero;
     w->b_fric = !w->fric_zero;
