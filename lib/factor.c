@@ -396,11 +396,11 @@ static void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx
     gx_carrier_acc(sys, f0, q);
 }
 
-/* The back pass of the current right-hand side. */
+/* The back pass of the solution without friction (min ΔZ too with dz). */
 void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                        const double *Qf, double *x, double *q, double *xs)
+                        const double *Qf, double *x, double *q, double *xs, double *dz)
 {
-    back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, F->u0, 0, x, q, xs, NULL);
+    back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, F->u0, 0, x, q, xs, dz);
 }
 
 /* The solve at friction, from the ideal right-hand side the factor pass

@@ -187,7 +187,7 @@ int gx_factor_build(gx_factor *F, const struct gx_system *sys, gx_layout *L, gx_
                     gx_error *err);
 void gx_factor_solve(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x);
 void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                        const double *Qf, double *x, double *q, double *xs);
+                        const double *Qf, double *x, double *q, double *xs, double *dz);
 void gx_structured_unit_response(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i,
                                  const double *g, double *ph, double *uh);
 void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *N,

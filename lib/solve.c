@@ -116,7 +116,10 @@ int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w, int che
             w->q_stale = it;
             w->dz_valid = it && w->record;
         } else {
-            gx_structured_back(F, sys, L, NULL, NULL, w->x, w->q, w->xs);
+            /* a friction round's history starts from this solution */
+            int z = w->record && sys->any_friction;
+            gx_structured_back(F, sys, L, NULL, NULL, w->x, w->q, w->xs, z ? &w->dz : NULL);
+            w->dz_valid = z;
         }
     } else {
         ensure_b(sys, w);
