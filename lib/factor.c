@@ -261,6 +261,26 @@ static void carrier_solve(const gx_factor *F, double *u)
     bwd_small(F->LK, 6, 6, u);
 }
 
+/* K⁻¹ on m ≤ 4 vectors at once: one substitution is a chain of dependent
+   multiply-adds, and interleaving independent ones pays its latency once a
+   group rather than once a vector (the unit responses are n_f of them). */
+static void carrier_solve_group(const gx_factor *F, double *const *v, int m)
+{
+    const double *l = F->LK;
+    for (int i = 0; i < 6; i++)
+        for (int c = 0; c < m; c++) {
+            double s = v[c][i];
+            for (int k = 0; k < i; k++) s -= l[6 * i + k] * v[c][k];
+            v[c][i] = s * l[6 * i + i];
+        }
+    for (int i = 5; i >= 0; i--)
+        for (int c = 0; c < m; c++) {
+            double s = v[c][i];
+            for (int k = i + 1; k < 6; k++) s -= l[6 * k + i] * v[c][k];
+            v[c][i] = s * l[6 * i + i];
+        }
+}
+
 /* One sweep: the layout's rows (its marks are set), P_i, K, the bounds of the
    condition estimate and, when b is given, the right-hand side without
    friction (the first solve of a layout). */
@@ -415,7 +435,8 @@ void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layo
    more than that sweep. b is left to the caller. */
 
 /* Load i's response to its unit friction wrench g (force, couple at the
-   pole): p̂ = P_i δ(g) and û = K⁻¹ Ψ_iᵀ(p̂ − g). */
+   pole): p̂ = P_i δ(g), and ĉ = Ψ_iᵀ(p̂ − g) in uh, which
+   gx_structured_unit_solve turns into û = K⁻¹ĉ. */
 void gx_structured_unit_response(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i,
                                  const double *g, double *ph, double *uh)
 {
@@ -432,7 +453,19 @@ void gx_structured_unit_response(const gx_factor *F, const struct gx_system *sys
     pmv(F, i, d, ph);
     for (int k = 0; k < 6; k++) c[k] = ph[k] - g[k];
     gx_psit(ld->r0, c, uh);
-    carrier_solve(F, uh);
+}
+
+/* û_i = K⁻¹ĉ_i for the loads with friction, four at a time. */
+void gx_structured_unit_solve(const gx_factor *F, const struct gx_system *sys, double *uh)
+{
+    double *v[4];
+    int m = 0;
+    for (size_t i = 0; i < sys->n; i++) {
+        if (!sys->loads[i].has_friction) continue;
+        v[m++] = uh + 6 * i;
+        if (m == 4) { carrier_solve_group(F, v, m); m = 0; }
+    }
+    if (m) carrier_solve_group(F, v, m);
 }
 
 /* x, xs at normals N (ph, uh from gx_structured_unit_response, 6 per load

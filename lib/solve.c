@@ -37,6 +37,7 @@ static void unit_responses(const struct gx_system *sys, struct gx_work *w)
         joint_slip(sys, w, i, 1.0, g, g + 3);
         gx_structured_unit_response(&w->fac, sys, &w->lay, i, g, w->ph + 6 * i, w->uh + 6 * i);
     }
+    gx_structured_unit_solve(&w->fac, sys, w->uh);
     w->resp_valid = 1;
 }
 
