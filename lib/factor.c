@@ -27,21 +27,22 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* In-place lower Cholesky of an n×n block with leading dimension ld; the
-   diagonal keeps the reciprocal pivots 1/l_jj, so substitutions multiply.
-   Returns the row of the first bad pivot + 1, or 0. */
-static int chol_small(double *a, int n, int ld)
+/* Lower Cholesky of the n×n block src (leading dimension ld, lower triangle
+   read) into a, which may be src itself; the diagonal keeps the reciprocal
+   pivots 1/l_jj, so substitutions multiply. Returns the row of the first bad
+   pivot + 1, or 0. */
+static int chol_small(const double *src, double *a, int n, int ld)
 {
     for (int j = 0; j < n; j++) {
         double *aj = a + j * ld;
-        double d = aj[j];
+        double d = src[j * ld + j];
         for (int k = 0; k < j; k++) d -= aj[k] * aj[k];
         if (!(d > 0.0) || !isfinite(d)) return j + 1;
         double r = 1.0 / sqrt(d);
         aj[j] = r;
         for (int i = j + 1; i < n; i++) {
             double *ai = a + i * ld;
-            double s = ai[j];
+            double s = src[i * ld + j];
             for (int k = 0; k < j; k++) s -= ai[k] * aj[k];
             ai[j] = s * r;
         }
@@ -122,7 +123,7 @@ static int articulate_ball(double (*M)[6])
     double C[3][3], W[3][3];
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) C[i][j] = M[3 + i][3 + j];
-    int bad = chol_small(&C[0][0], 3, 3);
+    int bad = chol_small(&C[0][0], &C[0][0], 3, 3);
     if (bad) return bad;
     for (int a = 0; a < 3; a++) {
         W[a][0] = M[a][3]; W[a][1] = M[a][4]; W[a][2] = M[a][5];
@@ -155,7 +156,7 @@ static int articulate(const gx_load *ld, int nt, int nr, double (*M)[6])
     }
     for (int a = 0; a < k; a++)
         for (int b = 0; b <= a; b++) G[a][b] = v3_dot(d[a], U[b] + (a < nt ? 0 : 3));
-    int bad = chol_small(&G[0][0], k, 6);
+    int bad = chol_small(&G[0][0], &G[0][0], k, 6);
     if (bad) return bad;
     /* V = U L⁻ᵀ column by column (row j of V here) */
     for (int j = 0; j < k; j++)
@@ -308,7 +309,9 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
         const gx_load *ld = &sys->loads[i];
         const double (*e)[3] = (const double (*)[3])L->e[L->off[i]];
         int nt = L->ntr[i];
-        double M[6][6];
+        /* formed in place: a copy from the stack would read back in 16-byte
+           loads what the kernels stored in 8, which the stores cannot forward */
+        double (*M)[6] = (double (*)[6])(F->P + 36 * i);
         gx_pole_inertia(ld, M);
         int ft = L->stick_v[i] ? 0 : ld->nfv, fr = L->stick_w[i] ? 0 : ld->nfw;
         int ball = ft == 0 && fr == 3;
@@ -330,7 +333,6 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
         F->ball[i] = ball;
         if (ball) add_shifted_ball(ks.cur, (const double (*)[6])M, ld->r0);
         else add_shifted(ks.cur, (const double (*)[6])M, ld->r0);
-        memcpy(F->P + 36 * i, M, sizeof M);
         if (b) {
             double xi[6];
             gx_xi(ld, sys->a0, NULL, NULL, xi);
@@ -346,8 +348,7 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
     for (int k = 0; k < 3; k++) F->K[7 * k] += sys->m0;
     for (int a = 0; a < 3; a++)
         for (int c = 0; c < 3; c++) F->K[6 * (3 + a) + 3 + c] += sys->I0[3 * a + c];
-    memcpy(F->LK, F->K, sizeof F->K);
-    if (chol_small(F->LK, 6, 6)) {
+    if (chol_small(F->K, F->LK, 6, 6)) {
         gx_fail(err, GX_ILL_CONDITIONED, "", "the carrier's effective inertia cannot be factored in double precision");
         return -1;
     }

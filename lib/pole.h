@@ -24,12 +24,14 @@ typedef struct gx_psum {
     double lvl[GX_PS_LEVELS][36];
 } gx_psum;
 
+/* (loops, not memset and memcpy: n is 6 or 36, where the string
+   instructions' start-up costs more than the copy) */
 static inline void gx_ps_init(gx_psum *p, int n)
 {
     p->n = n;
     p->in_block = 0;
     p->blocks = 0;
-    memset(p->cur, 0, (size_t)n * sizeof *p->cur);
+    for (int j = 0; j < n; j++) p->cur[j] = 0.0;
 }
 
 /* after each load's terms */
@@ -41,13 +43,15 @@ static inline void gx_ps_next(gx_psum *p)
     int k = 0;
     for (; b & 1; b >>= 1, k++)
         for (int j = 0; j < p->n; j++) p->cur[j] += p->lvl[k][j];
-    memcpy(p->lvl[k], p->cur, (size_t)p->n * sizeof *p->cur);
-    memset(p->cur, 0, (size_t)p->n * sizeof *p->cur);
+    for (int j = 0; j < p->n; j++) {
+        p->lvl[k][j] = p->cur[j];
+        p->cur[j] = 0.0;
+    }
 }
 
 static inline void gx_ps_total(const gx_psum *p, double *out)
 {
-    memcpy(out, p->cur, (size_t)p->n * sizeof *out);
+    for (int j = 0; j < p->n; j++) out[j] = p->cur[j];
     for (int k = 0; (p->blocks >> k) != 0; k++)
         if ((p->blocks >> k) & 1)
             for (int j = 0; j < p->n; j++) out[j] += p->lvl[k][j];
@@ -141,8 +145,9 @@ static inline void gx_wrench(const struct gx_system *sys, const gx_layout *L, si
         return;
     }
     gx_rows_sum((const double (*)[3])L->e[L->off[i]], L->ntr[i], n, L->ax[i], x + L->off[i], W);
-    if (L->stick_v[i] || L->stick_w[i]) gx_reaction_split(sys, L, i, x, xs, xs + 3, NULL, NULL);
-    else memcpy(xs, W, 6 * sizeof *W);
+    if (L->stick_v[i] || L->stick_w[i]) { gx_reaction_split(sys, L, i, x, xs, xs + 3, NULL, NULL); return; }
+    v3_set(xs, W);
+    v3_set(xs + 3, W + 3);
 }
 
 /* The load's acceleration under the wrench w at its pole, free motion
