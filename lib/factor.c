@@ -480,11 +480,9 @@ void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_
     gx_ps_init(&us, 6);
     for (size_t i = 0; i < sys->n; i++) {
         if (!sys->loads[i].has_friction || !lay_rows(L, i)) continue;
-        double *pd = F->pg + 6 * i;
-        for (int k = 0; k < 6; k++) {
-            pd[k] = N[i] * ph[6 * i + k];
-            us.cur[k] += N[i] * uh[6 * i + k];
-        }
+        double nn = N[i], *pd = F->pg + 6 * i, a[6], c[6];
+        for (int k = 0; k < 6; k++) a[k] = nn * ph[6 * i + k], c[k] = nn * uh[6 * i + k];
+        for (int k = 0; k < 6; k++) pd[k] = a[k], us.cur[k] += c[k];
         gx_ps_next(&us);
     }
     gx_ps_total(&us, u);
