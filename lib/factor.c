@@ -24,6 +24,7 @@
 #include <float.h>
 #include <stdio.h>
 #include <lapacke.h>
+#undef I   /* complex.h's, through lapacke.h: gx_load has a field I */
 #include <stdlib.h>
 #include <string.h>
 
@@ -136,15 +137,16 @@ static int articulate_ball(double (*M)[6])
     return 0;
 }
 
-/* 𝓜_p → P = 𝓜_p − U G⁻¹ Uᵀ, U = 𝓜_p Fᵀ, G = F 𝓜_p Fᵀ over the free
-   directions (the sliding ones unless they stick, the turning ones likewise).
+/* 𝓜_p → P = 𝓜_p − U G⁻¹ Uᵀ = 𝓜_p − Σ_j v_j v_jᵀ, U = 𝓜_p Fᵀ, G = F 𝓜_p Fᵀ over
+   the free directions (the sliding ones unless they stick, the turning ones
+   likewise), the v_j the rows of V (those of (U L⁻ᵀ)ᵀ; not for a ball joint).
    Returns the free direction of the first bad pivot + 1, or 0. */
-static int articulate(const gx_load *ld, int nt, int nr, double (*M)[6])
+static int articulate(const gx_load *ld, int nt, int nr, double (*M)[6], double (*V)[6])
 {
     int k = nt + nr;
     if (!k) return 0;
     if (nt == 0 && nr == 3) return articulate_ball(M);
-    double U[6][6], G[6][6], V[6][6];   /* V: the rows of (U L⁻ᵀ)ᵀ */
+    double U[6][6], G[6][6];
     const double *d[6];
     for (int j = 0; j < nt; j++) {
         d[j] = ld->Fv + 3 * j;
@@ -169,26 +171,55 @@ static int articulate(const gx_load *ld, int nt, int nr, double (*M)[6])
     return 0;
 }
 
-/* K += Ψᵀ P Ψ; Ψ = [[E, Y], [0, E]] with Y = −[r0×]: P Ψ changes P's last
-   three columns, Ψᵀ(PΨ) then its last three rows. */
-static inline void add_shifted(double *K, const double (*P)[6], const double *r)
+/* K = 𝓜₀ + Σ Ψ_iᵀ P_i Ψ_i, and with P_i = 𝓜_p − Σ_j v_j v_jᵀ each term is
+   Ψᵀ𝓜_pΨ, the load as if fixed to the carrier (its inertia about the
+   carrier's centre of mass), less the rank-k Σ_j (Ψᵀv_j)(Ψᵀv_j)ᵀ: ten
+   numbers and k outer products rather than two 6×6 products per load.
+   The rigid part, with ρ' = ρ − r0 the carrier's centre of mass from the
+   load's: m, m ρ', I + m(|ρ'|²E − ρ'ρ'ᵀ). */
+static inline void add_rigid(double *c, const gx_load *ld)
 {
-    double Z[6][6];
-    for (int i = 0; i < 6; i++) {
-        Z[i][0] = P[i][0];
-        Z[i][1] = P[i][1];
-        Z[i][2] = P[i][2];
-        Z[i][3] = P[i][3] - r[2] * P[i][1] + r[1] * P[i][2];
-        Z[i][4] = P[i][4] + r[2] * P[i][0] - r[0] * P[i][2];
-        Z[i][5] = P[i][5] - r[1] * P[i][0] + r[0] * P[i][1];
-    }
-    for (int c = 0; c < 6; c++) {
-        K[c] += Z[0][c];
-        K[6 + c] += Z[1][c];
-        K[12 + c] += Z[2][c];
-        K[18 + c] += Z[3][c] - r[2] * Z[1][c] + r[1] * Z[2][c];
-        K[24 + c] += Z[4][c] + r[2] * Z[0][c] - r[0] * Z[2][c];
-        K[30 + c] += Z[5][c] - r[1] * Z[0][c] + r[0] * Z[1][c];
+    double p[3], m = ld->m;
+    const double *In = ld->I;
+    v3_sub(p, ld->rho, ld->r0);
+    double pp = v3_dot(p, p);
+    c[0] += m;
+    c[1] += m * p[0];
+    c[2] += m * p[1];
+    c[3] += m * p[2];
+    c[4] += In[0] + m * (pp - p[0] * p[0]);
+    c[5] += In[1] - m * p[0] * p[1];
+    c[6] += In[2] - m * p[0] * p[2];
+    c[7] += In[4] + m * (pp - p[1] * p[1]);
+    c[8] += In[5] - m * p[1] * p[2];
+    c[9] += In[8] + m * (pp - p[2] * p[2]);
+}
+
+/* The rigid sums into K as gx_pole_inertia lays an inertia out:
+   [[m E, [mρ'×]], [−[mρ'×], J]]. */
+static void rigid_into(double *K, const double *c)
+{
+    const double B[3][3] = {{0, -c[3], c[2]}, {c[3], 0, -c[1]}, {-c[2], c[1], 0}};
+    const double J[3][3] = {{c[4], c[5], c[6]}, {c[5], c[7], c[8]}, {c[6], c[8], c[9]}};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            if (i == j) K[7 * i] += c[0];
+            K[6 * i + 3 + j] += B[i][j];
+            K[6 * (3 + j) + i] += B[i][j];
+            K[6 * (3 + i) + 3 + j] += J[i][j];
+        }
+}
+
+/* K −= g gᵀ for g = Ψᵀv = (v_f, v_n + r0 × v_f), each row of V. */
+static inline void sub_free(double *K, const double (*V)[6], int k, const double *r)
+{
+    for (int j = 0; j < k; j++) {
+        double g[6], t[3];
+        v3_cross(t, r, V[j]);
+        v3_set(g, V[j]);
+        v3_add(g + 3, V[j] + 3, t);
+        for (int a = 0; a < 6; a++)
+            for (int c = 0; c < 6; c++) K[6 * a + c] -= g[a] * g[c];
     }
 }
 
@@ -297,9 +328,10 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
        s = Σ_k |h_k| from this pass and m bounding |𝓜₀⁻¹h_j| elementwise: |h_j| ≤ 1
        in its linear part and ≤ max(1, |r0|) in its angular part */
     double s[6] = {0, 0, 0, 0, 0, 0}, r0max = 1.0;
-    gx_psum ks, ts;
+    gx_psum ks, ts, rs;
     gx_ps_init(&ks, 36);
     gx_ps_init(&ts, 6);
+    gx_ps_init(&rs, 10);
     double anorm = 0.0, dinv = 0.0;
     size_t next = 0;
     for (size_t i = 0; i < sys->n; i++) {
@@ -315,7 +347,8 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
         gx_pole_inertia(ld, M);
         int ft = L->stick_v[i] ? 0 : ld->nfv, fr = L->stick_w[i] ? 0 : ld->nfw;
         int ball = ft == 0 && fr == 3;
-        int bad = articulate(ld, ft, fr, M);
+        double V[6][6];
+        int bad = articulate(ld, ft, fr, M, V);
         if (bad) {
             char p[64];
             snprintf(p, sizeof p, "/loads/%zu/joint", i);
@@ -331,8 +364,13 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
         double rr = v3_dot(ld->r0, ld->r0);
         r0max = rr > r0max ? rr : r0max;
         F->ball[i] = ball;
-        if (ball) add_shifted_ball(ks.cur, (const double (*)[6])M, ld->r0);
-        else add_shifted(ks.cur, (const double (*)[6])M, ld->r0);
+        if (ball) {
+            add_shifted_ball(ks.cur, (const double (*)[6])M, ld->r0);
+        } else {
+            add_rigid(rs.cur, ld);
+            sub_free(ks.cur, (const double (*)[6])V, ft + fr, ld->r0);
+            gx_ps_next(&rs);
+        }
         if (b) {
             double xi[6];
             gx_xi(ld, sys->a0, NULL, NULL, xi);
@@ -343,7 +381,10 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
     }
     L->n_rows = next;
     F->n = next;
+    double rigid[10];
     gx_ps_total(&ks, F->K);
+    gx_ps_total(&rs, rigid);
+    rigid_into(F->K, rigid);
     gx_ps_total(&ts, F->t);
     for (int k = 0; k < 3; k++) F->K[7 * k] += sys->m0;
     for (int a = 0; a < 3; a++)
