@@ -8,7 +8,7 @@
 #include <string.h>
 
 /* Three rows that are exactly the carrier's axes (identity bases are set so). */
-static int is_axes(const double (*e)[3])
+int gx_is_axes(const double (*e)[3])
 {
     for (int a = 0; a < 3; a++)
         for (int b = 0; b < 3; b++)
@@ -55,8 +55,10 @@ size_t gx_layout_load(gx_layout *L, const struct gx_system *sys, size_t i, size_
         for (int k = 0; L->stick_w[i] && k < ld->nfw; k++) v3_set(L->e[r + nt + nr++], ld->Fw + 3 * k);
         L->ntr[i] = (unsigned char)nt;
         L->nro[i] = (unsigned char)nr;
-        L->ax[i] = (unsigned char)((nt == 3 && is_axes((const double (*)[3])(L->e + r)) ? GX_AX_V : 0) |
-                                   (nr == 3 && is_axes((const double (*)[3])(L->e + r + nt)) ? GX_AX_W : 0));
+        /* a group of held rows alone has the load's own mark (model.c) */
+        int av = nt == 3 && (L->stick_v[i] ? gx_is_axes((const double (*)[3])(L->e + r)) : (ld->axes & GX_AX_V));
+        int aw = nr == 3 && (L->stick_w[i] ? gx_is_axes((const double (*)[3])(L->e + r + nt)) : (ld->axes & GX_AX_W));
+        L->ax[i] = (unsigned char)((av ? GX_AX_V : 0) | (aw ? GX_AX_W : 0));
         return r + (size_t)(nt + nr);
     }
 }

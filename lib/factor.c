@@ -241,23 +241,15 @@ static inline void add_shifted_ball(double *K, const double (*P)[6], const doubl
     }
 }
 
-/* A bound of ‖D_i‖₁ (D_i = S_i Ω_i S_iᵀ, n rows): √n ‖D_i‖₂ ≤ √n trace Ω_i, with
-   trace Ω_i = 3/m + (1 + |ρ|²) trace I⁻¹ − ρᵀI⁻¹ρ from the load alone; and the
-   column sums s of |H_i|, h = −(e, r0×e) or −(0, e). */
-static inline double block_norms(const gx_load *ld, const double (*e)[3], int nt, int n, double *s)
+/* A bound of ‖D_i‖₁ (D_i = S_i Ω_i S_iᵀ, n rows): √n ‖D_i‖₂ ≤ √n trace Ω_i; and
+   the column sums s of |H_i|. Both are the load's own (gx_load: om, hs) but
+   for the rows of stuck friction channels. */
+static inline double block_norms(const gx_load *ld, const gx_layout *L, size_t i, int n, double *s)
 {
-    double t[3], u[3];
-    for (int k = 0; k < nt; k++) {
-        v3_cross(t, ld->r0, e[k]);
-        for (int c = 0; c < 3; c++) { s[c] += fabs(e[k][c]); s[3 + c] += fabs(t[c]); }
-    }
-    for (int k = nt; k < n; k++)
-        for (int c = 0; c < 3; c++) s[3 + c] += fabs(e[k][c]);
-    const double *iI = ld->invI;
-    m3_mul_v(u, iI, ld->rho);
-    double tr = iI[0] + iI[4] + iI[8];
-    double om = 3.0 * ld->inv_m + (1.0 + v3_dot(ld->rho, ld->rho)) * tr - v3_dot(ld->rho, u);
-    return sqrt((double)n) * om;
+    for (int c = 0; c < 6; c++) s[c] += ld->hs[c];
+    if (L->stick_v[i]) gx_row_abs_sums(ld->r0, ld->Fv, ld->nfv, 1, s);
+    if (L->stick_w[i]) gx_row_abs_sums(ld->r0, ld->Fw, ld->nfw, 0, s);
+    return sqrt((double)n) * ld->om;
 }
 
 /* *p holds at least need elements of size bytes (cap counts elements) */
@@ -359,7 +351,7 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
         }
         double tr = M[0][0] + M[1][1] + M[2][2] + M[3][3] + M[4][4] + M[5][5];
         if (tr > dinv) dinv = tr;
-        double row = block_norms(ld, e, nt, n, s);
+        double row = block_norms(ld, L, i, n, s);
         anorm = row > anorm ? row : anorm;
         double rr = v3_dot(ld->r0, ld->r0);
         r0max = rr > r0max ? rr : r0max;

@@ -25,6 +25,8 @@ typedef struct gx_load {
     double C[9];                /* carrier -> load */
     double I[9];                /* inertia, carrier coordinates: the factor's */
     double Fv[9], Fw[9];        /* the free directions: the factor's */
+    double om, hs[6];           /* the factor's bounds: gx_pole_trace, gx_row_abs_sums of Bv, Bw */
+    unsigned char axes;         /* GX_AX_V, GX_AX_W: Bv, Bw are exactly the carrier's axes */
     /* warm: layout, reports, energies */
     double w[3];                /* absolute angular velocity */
     double vrel[3];             /* relative velocity of the pole */
@@ -165,6 +167,7 @@ int gx_validate_velocities(const struct gx_system *sys, gx_error *err);
 int gx_sym_eig3(const double *A, double *ev);   /* eigenvalues ascending */
 
 /* assemble.c */
+int gx_is_axes(const double (*e)[3]);
 void gx_layout_marks(gx_layout *L, const struct gx_system *sys, const unsigned char *held,
                      const unsigned char *stick_v, const unsigned char *stick_w);
 size_t gx_layout_load(gx_layout *L, const struct gx_system *sys, size_t i, size_t r);

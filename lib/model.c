@@ -2,6 +2,7 @@
    in carrier coordinates (physics.md §1), the held and free directions of each
    joint (§2) and the free accelerations without friction. */
 #include "internal.h"
+#include "pole.h"
 #include "vec3.h"
 
 #include <float.h>
@@ -209,6 +210,12 @@ static void build_load(struct gx_system *sys, gx_load *ld, const gx_load_def *d,
     v3_set(ld->vrel, d->joint.relative_velocity);
     free_accelerations(&d->body, ld->C, ld->I, ld->invI, ld->w, g, ld->a_lin, ld->a_ang);
     joint_bases(ld, &d->joint);
+    memset(ld->hs, 0, sizeof ld->hs);
+    gx_row_abs_sums(ld->r0, ld->Bv, ld->nv, 1, ld->hs);
+    gx_row_abs_sums(ld->r0, ld->Bw, ld->nw, 0, ld->hs);
+    ld->om = gx_pole_trace(ld);
+    ld->axes = (unsigned char)((ld->nv == 3 && gx_is_axes((const double (*)[3])ld->Bv) ? GX_AX_V : 0) |
+                               (ld->nw == 3 && gx_is_axes((const double (*)[3])ld->Bw) ? GX_AX_W : 0));
     /* c_iv = ω_i×(ω_i×ρ_i) − ω_0×(ω_0×r_i0) − 2ω_0×v_rel;  c_iω = ω_i×ω_0 */
     double t[3], u[3];
     v3_cross(t, ld->w, ld->rho);

@@ -186,6 +186,33 @@ static inline void gx_carrier_acc(const struct gx_system *sys, const double *f0,
     v3_add(q0 + 3, t, sys->a0 + 3);
 }
 
+/* The column sums of |h| over n rows e into s: a translation row's h is
+   −(e, r0×e), a rotation row's −(0, e) (the bound of ‖A‖₁, factor.c). */
+static inline void gx_row_abs_sums(const double *r0, const double *e, int n, int translation, double *s)
+{
+    for (int k = 0; k < n; k++) {
+        const double *ek = e + 3 * k;
+        if (translation) {
+            double t[3];
+            v3_cross(t, r0, ek);
+            for (int c = 0; c < 3; c++) { s[c] += fabs(ek[c]); s[3 + c] += fabs(t[c]); }
+        } else {
+            for (int c = 0; c < 3; c++) s[3 + c] += fabs(ek[c]);
+        }
+    }
+}
+
+/* trace Ω = 3/m + (1 + |ρ|²) trace I⁻¹ − ρᵀI⁻¹ρ, Ω the load's inverse mass seen
+   at its pole: a bound of ‖Ω‖₂. */
+static inline double gx_pole_trace(const gx_load *ld)
+{
+    double u[3];
+    const double *iI = ld->invI;
+    m3_mul_v(u, iI, ld->rho);
+    double tr = iI[0] + iI[4] + iI[8];
+    return 3.0 * ld->inv_m + (1.0 + v3_dot(ld->rho, ld->rho)) * tr - v3_dot(ld->rho, u);
+}
+
 /* 𝓜_p: the load's spatial inertia about its pole, wrench = 𝓜_p (pole acceleration, ω̇):
    [[m E, m[ρ×]], [−m[ρ×], I + m(|ρ|²E − ρρᵀ)]], ρ the pole from the centre of mass. */
 static inline void gx_pole_inertia(const gx_load *ld, double (*M)[6])
