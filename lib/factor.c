@@ -270,11 +270,10 @@ static int grow_n(void **p, size_t *cap, size_t need, size_t size)
 static inline void rhs_load(const gx_factor *F, size_t i, const gx_load *ld, const double (*e)[3], int nt, int n,
                             unsigned ax, const double *xi, double *b, double *pb, double *t)
 {
-    double c[6];
-    gx_rows_dot(e, nt, n, ax, xi, b);
-    for (int k = 0; k < n; k++) b[k] = -b[k];
-    pmv(F, i, xi, pb);
-    for (int k = 0; k < 6; k++) pb[k] = -pb[k];
+    double c[6], nx[6];
+    for (int k = 0; k < 6; k++) nx[k] = -xi[k];   /* once, not on each result */
+    gx_rows_dot(e, nt, n, ax, nx, b);
+    pmv(F, i, nx, pb);
     gx_psit(ld->r0, pb, c);
     for (int k = 0; k < 6; k++) t[k] -= c[k];
 }
