@@ -7,27 +7,29 @@
 #include <stdarg.h>
 
 
-/* A load as the solver sees it: everything in carrier coordinates. */
+/* A load as the solver sees it: everything in carrier coordinates. The
+   array is aligned to cache lines and each load fills whole lines (model.c),
+   the fields the sweeps read first: the forward sweep and Hager's solves
+   read line 0 alone, the residual lines 0 and 3, the back pass lines 0–3,
+   the factor and the report these and the warm ones after. */
 typedef struct gx_load {
-    /* hot, in the order the sweeps read them: the back pass the first three
-       cache lines, the residual lines 1-3, the report these and C */
+    _Alignas(64) double r0[3];  /* pole from the carrier's centre of mass */
+    double rho[3];              /* pole from the load's centre of mass */
+    int dual;                   /* Bv or Bw not orthonormal: the layout carries dual rows */
+    int has_friction;
+    int nv, nw;                 /* held directions (rows of Bv, Bw) */
     double inv_m, m;
     double invI[9];             /* inverse inertia, carrier coordinates */
-    double rho[3];              /* pole from the load's centre of mass */
-    double r0[3];               /* pole from the carrier's centre of mass */
     double a_lin[3], a_ang[3];  /* free accelerations, no friction */
     double cv[3], cw[3];        /* velocity terms c_iv, c_iω of (3.2), (3.3) */
-    int nv, nw;                 /* held directions (rows of Bv, Bw) */
     int nfv, nfw;               /* orthonormal bases of the free directions */
-    int has_friction;
-    int dual;                   /* Bv or Bw not orthonormal: the layout carries dual rows */
+    /* warm: the factor's, the layout's, the report's */
     gx_joint_type type;
+    unsigned char axes;         /* GX_AX_V, GX_AX_W: Bv, Bw are exactly the carrier's axes */
     double C[9];                /* carrier -> load */
     double I[9];                /* inertia, carrier coordinates: the factor's */
     double Fv[9], Fw[9];        /* the free directions: the factor's */
     double om, hs[6];           /* the factor's bounds: gx_pole_trace, gx_row_abs_sums of Bv, Bw */
-    unsigned char axes;         /* GX_AX_V, GX_AX_W: Bv, Bw are exactly the carrier's axes */
-    /* warm: layout, reports, energies */
     double w[3];                /* absolute angular velocity */
     double vrel[3];             /* relative velocity of the pole */
     double wrel[3];             /* relative angular velocity, C_iᵀω_i − ω_0 */

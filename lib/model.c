@@ -322,7 +322,10 @@ static int alloc_system(struct gx_system *sys, const gx_system_def *def)
     size_t names = strlen(def->carrier.name ? def->carrier.name : "carrier") + 1;
     for (size_t i = 0; i < def->n_loads; i++) names += strlen(def->loads[i].body.name) + 1;
     sys->n = def->n_loads;
-    sys->loads = calloc(def->n_loads, sizeof *sys->loads);
+    /* whole cache lines each (gx_load), from a line's start */
+    size_t bytes = (def->n_loads ? def->n_loads : 1) * sizeof *sys->loads;
+    sys->loads = aligned_alloc(_Alignof(gx_load), bytes);
+    if (sys->loads) memset(sys->loads, 0, bytes);
     sys->released = calloc(def->n_loads, 1);
     sys->carrier_name = malloc(names);
     gx_advise_huge(sys->loads, def->n_loads * sizeof *sys->loads);
