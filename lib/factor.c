@@ -284,24 +284,29 @@ static void carrier_solve(const gx_factor *F, double *u)
     bwd_small(F->LK, 6, 6, u);
 }
 
-/* K⁻¹ on m ≤ 4 vectors at once: one substitution is a chain of dependent
-   multiply-adds, and interleaving independent ones pays its latency once a
-   group rather than once a vector (the unit responses are n_f of them). */
+/* K⁻¹ on m ≤ 4 vectors at once, held side by side (X[i][c] is element i of
+   vector c): one substitution is a chain of dependent multiply-adds, and
+   running four side by side pays its latency once a group rather than once
+   a vector, in instructions that work on pairs (the unit responses are n_f
+   such solves). */
 static void carrier_solve_group(const gx_factor *F, double *const *v, int m)
 {
     const double *l = F->LK;
+    double X[6][4];
     for (int i = 0; i < 6; i++)
-        for (int c = 0; c < m; c++) {
-            double s = v[c][i];
-            for (int k = 0; k < i; k++) s -= l[6 * i + k] * v[c][k];
-            v[c][i] = s * l[6 * i + i];
-        }
-    for (int i = 5; i >= 0; i--)
-        for (int c = 0; c < m; c++) {
-            double s = v[c][i];
-            for (int k = i + 1; k < 6; k++) s -= l[6 * k + i] * v[c][k];
-            v[c][i] = s * l[6 * i + i];
-        }
+        for (int c = 0; c < 4; c++) X[i][c] = c < m ? v[c][i] : 0.0;
+    for (int i = 0; i < 6; i++) {
+        for (int k = 0; k < i; k++)
+            for (int c = 0; c < 4; c++) X[i][c] -= l[6 * i + k] * X[k][c];
+        for (int c = 0; c < 4; c++) X[i][c] *= l[6 * i + i];
+    }
+    for (int i = 5; i >= 0; i--) {
+        for (int k = i + 1; k < 6; k++)
+            for (int c = 0; c < 4; c++) X[i][c] -= l[6 * k + i] * X[k][c];
+        for (int c = 0; c < 4; c++) X[i][c] *= l[6 * i + i];
+    }
+    for (int c = 0; c < m; c++)
+        for (int i = 0; i < 6; i++) v[c][i] = X[i][c];
 }
 
 /* One sweep: the layout's rows (its marks are set), P_i, K, the bounds of the

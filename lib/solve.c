@@ -205,8 +205,10 @@ double gx_min_delta_z(const struct gx_system *sys, const struct gx_work *w, doub
 }
 
 /* Joint i's friction: the slipping force and couple, or where a channel
-   sticks, what its stuck rows hold. */
-void gx_joint_friction(const struct gx_system *sys, const struct gx_work *w, size_t i, double *force, double *moment)
+   sticks, what its stuck rows hold (inline here: the history calls it for
+   every joint at every iteration). */
+static inline void joint_friction(const struct gx_system *sys, const struct gx_work *w, size_t i, double *force,
+                                  double *moment)
 {
     v3_zero(force);
     v3_zero(moment);
@@ -220,6 +222,11 @@ void gx_joint_friction(const struct gx_system *sys, const struct gx_work *w, siz
         if (w->kind_v[i] == GX_CH_STUCK) v3_set(force, Hv);
         if (w->kind_w[i] == GX_CH_STUCK) v3_set(moment, Hw);
     }
+}
+
+void gx_joint_friction(const struct gx_system *sys, const struct gx_work *w, size_t i, double *force, double *moment)
+{
+    joint_friction(sys, w, i, force, moment);
 }
 
 /* Room for iteration k: cap_iter iterations of hist_n joints each. It grows
@@ -262,7 +269,7 @@ void gx_record_iteration(const struct gx_system *sys, struct gx_work *w, int k, 
         gx_history_joint *h = &it->joints[j++];
         v3_set(h->force, w->xs + 6 * i);
         v3_set(h->moment, w->xs + 6 * i + 3);
-        gx_joint_friction(sys, w, i, h->friction_force, h->friction_moment);
+        joint_friction(sys, w, i, h->friction_force, h->friction_moment);
     }
     w->n_iter = (size_t)k + 1;
 }
