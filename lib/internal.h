@@ -10,22 +10,22 @@
 /* A load as the solver sees it: everything in carrier coordinates. The
    array is aligned to cache lines and each load fills whole lines (model.c),
    the fields the sweeps read first: the forward sweep and Hager's solves
-   read line 0 alone, the residual lines 0 and 3, the back pass lines 0–3,
-   the factor and the report these and the warm ones after. */
+   read line 0 alone, the residual lines 0 and 3, the back pass lines 0–2,
+   the factor and the report these and the warm ones after (13 lines). */
 typedef struct gx_load {
     _Alignas(64) double r0[3];  /* pole from the carrier's centre of mass */
     double rho[3];              /* pole from the load's centre of mass */
-    int dual;                   /* Bv or Bw not orthonormal: the layout carries dual rows */
-    int has_friction;
-    int nv, nw;                 /* held directions (rows of Bv, Bw) */
+    unsigned char dual;         /* Bv or Bw not orthonormal: the layout carries dual rows */
+    unsigned char has_friction;
+    unsigned char nv, nw;       /* held directions (rows of Bv, Bw) */
+    unsigned char nfv, nfw;     /* orthonormal bases of the free directions */
+    unsigned char axes;         /* GX_AX_V, GX_AX_W: Bv, Bw are exactly the carrier's axes */
+    unsigned char type;         /* gx_joint_type */
     double inv_m, m;
     double invI[9];             /* inverse inertia, carrier coordinates */
     double a_lin[3], a_ang[3];  /* free accelerations, no friction */
     double cv[3], cw[3];        /* velocity terms c_iv, c_iω of (3.2), (3.3) */
-    int nfv, nfw;               /* orthonormal bases of the free directions */
     /* warm: the factor's, the layout's, the report's */
-    gx_joint_type type;
-    unsigned char axes;         /* GX_AX_V, GX_AX_W: Bv, Bw are exactly the carrier's axes */
     double C[9];                /* carrier -> load */
     double I[9];                /* inertia, carrier coordinates: the factor's */
     double Fv[9], Fw[9];        /* the free directions: the factor's */

@@ -115,8 +115,11 @@ static void joint_bases(gx_load *ld, const gx_joint_def *j)
         for (int k = 0; k < ld->nw; k++) v3_scale(ld->Bw + 3 * k, 1.0 / v3_norm(j->rotation[k]), j->rotation[k]);
         break;
     }
-    gx_basis_complement(ld->Bv, ld->nv, ld->Fv, &ld->nfv);
-    gx_basis_complement(ld->Bw, ld->nw, ld->Fw, &ld->nfw);
+    int nfv, nfw;
+    gx_basis_complement(ld->Bv, ld->nv, ld->Fv, &nfv);
+    gx_basis_complement(ld->Bw, ld->nw, ld->Fw, &nfw);
+    ld->nfv = (unsigned char)nfv;
+    ld->nfw = (unsigned char)nfw;
     double D[9];
     ld->dual = !(gx_dual_basis(ld->Bv, ld->nv, D) && gx_dual_basis(ld->Bw, ld->nw, D));
 }
