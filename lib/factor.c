@@ -411,14 +411,14 @@ static inline const double (*dual_rows(const struct gx_system *sys, const gx_lay
 }
 
 
-/* x_i = Ẽ_i (base_i + P_i Ψ_i u − corr_i) (add: x_i += that; corr_i only on
-   loads with friction, when given), and what follows from x in the same sweep:
+/* x_i = Ẽ_i (base_i + P_i Ψ_i u − N_i p̂_i) (add: x_i += that; N_i p̂_i only on
+   loads with friction, when N is given), and what follows from x in the same sweep:
    every joint's R, M (xs), the accelerations q̈ unless q is NULL (a friction
    iteration needs only the joints), and with dz the least constraint min ΔZ
    as gx_min_delta_z has it (the history's, at no sweep of its own). */
 static void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                       const double *Qf, const double *base, const double *corr, const double *u, int add,
-                       double *x, double *q, double *xs, double *dz)
+                       const double *Qf, const double *base, const double *N, const double *ph, const double *u,
+                       int add, double *x, double *q, double *xs, double *dz)
 {
     double f0[6], z0f[6] = {0, 0, 0, 0, 0, 0}, z = 0;
     gx_psum fs;
@@ -432,8 +432,10 @@ static void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx
             gx_psi(ld->r0, u, pu);
             pmv(F, i, pu, Pu);
             for (int k = 0; k < 6; k++) W[k] = base[6 * i + k] + Pu[k];
-            if (corr && ld->has_friction)
-                for (int k = 0; k < 6; k++) W[k] -= corr[6 * i + k];
+            if (N && ld->has_friction) {
+                double nn = N[i];
+                for (int k = 0; k < 6; k++) W[k] -= nn * ph[6 * i + k];
+            }
             if (add) {
                 gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], W, dx);
                 for (int k = 0; k < n; k++) xi[k] += dx[k];
@@ -458,7 +460,7 @@ static void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx
 void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
                         const double *Qf, double *x, double *q, double *xs, double *dz)
 {
-    back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, F->u0, 0, x, q, xs, dz);
+    back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz);
 }
 
 /* The solve at friction, from the ideal right-hand side the factor pass
@@ -468,9 +470,9 @@ void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layo
    and u + Δa0 = K⁻¹(t + f0 + Σ Ψ_iᵀ P_i δ_i). Within a round the friction is
    N_i g_i, g_i fixed by the channels: so P_i δ_i = N_i p̂_i and u + Δa0 =
    K⁻¹t + Σ N_i û_i, with p̂_i, û_i found once per round (below). An iteration
-   is then one back sweep, with the N_i p̂_i of the loads with friction (in
-   F->pg); the loads without friction, whatever their number, cost nothing
-   more than that sweep. b is left to the caller. */
+   is then one back sweep, taking N_i p̂_i off the loads with friction; the
+   loads without friction, whatever their number, cost nothing more than
+   that sweep. b is left to the caller. */
 
 /* Load i's response to its unit friction wrench g (force, couple at the
    pole): p̂ = P_i δ(g), and ĉ = Ψ_iᵀ(p̂ − g) in uh, which
@@ -517,14 +519,13 @@ void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_
     gx_ps_init(&us, 6);
     for (size_t i = 0; i < sys->n; i++) {
         if (!sys->loads[i].has_friction || !lay_rows(L, i)) continue;
-        double nn = N[i], *pd = F->pg + 6 * i, a[6], c[6];
-        for (int k = 0; k < 6; k++) a[k] = nn * ph[6 * i + k], c[k] = nn * uh[6 * i + k];
-        for (int k = 0; k < 6; k++) pd[k] = a[k], us.cur[k] += c[k];
+        double nn = N[i];
+        for (int k = 0; k < 6; k++) us.cur[k] += nn * uh[6 * i + k];
         gx_ps_next(&us);
     }
     gx_ps_total(&us, u);
     for (int k = 0; k < 6; k++) u[k] += F->u0[k];
-    back_sweep(F, sys, L, Pf, Qf, F->pb, F->pg, u, 0, x, q, xs, dz);
+    back_sweep(F, sys, L, Pf, Qf, F->pb, N, ph, u, 0, x, q, xs, dz);
 }
 
 /* The first sweep of a solve for any right-hand side y (rows): P_i β_i into
@@ -554,7 +555,7 @@ void gx_structured_refine(gx_factor *F, const struct gx_system *sys, const gx_la
 {
     double u[6];
     forward_sweep(F, sys, L, r, u);
-    back_sweep(F, sys, L, Pf, Qf, F->pg, NULL, u, 1, x, q, xs, NULL);
+    back_sweep(F, sys, L, Pf, Qf, F->pg, NULL, NULL, u, 1, x, q, xs, NULL);
 }
 
 /* x ← A⁻¹ x for any right-hand side in x (Hager's condition estimate). */

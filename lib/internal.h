@@ -75,7 +75,7 @@ typedef struct gx_factor {
     /* structured (factor.c): per load P_i = S_iᵀ D_i⁻¹ S_i, 6×6 row-major */
     double *P;
     double *pb;                 /* per load P_i β_i of the current right-hand side (6) */
-    double *pg;                 /* the same for gx_factor_solve's, or a friction iteration's N_i p̂_i (6) */
+    double *pg;                 /* the same for gx_factor_solve's (6) */
     unsigned char *ball;        /* per load: P_i has its translation block only */
     double t[6];                /* the carrier's right-hand side K v = t of the current b */
     double u0[6];               /* K⁻¹ t: q̈_0 − a0 of the solution without friction */
