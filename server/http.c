@@ -23,7 +23,7 @@
 /* A body past max_body is still read (and dropped) up to max_body more, and
    at least this much, so that even a small limit gets its 413 across. */
 #define DRAIN_MIN (1u << 20)
-/* fds kept for everything but client connections (listen socket, epoll and
+/* fds kept for everything but client connections (listen socket, the
    wake-up fds of each thread, stderr, ...). */
 #define FD_RESERVE 64
 
@@ -491,7 +491,16 @@ gxd_http *gxd_http_start(const gxd_config *cfg, unsigned long fd_limit, char *er
         snprintf(err, errlen, "out of memory");
         goto fail;
     }
-    unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL | MHD_ALLOW_SUSPEND_RESUME |
+    /* poll(2), not epoll: with epoll and internal threads, MHD_quiesce_daemon
+       and a worker both take the listen socket out of the worker's epoll set,
+       unlocked, and the loser panics ("Failed to remove listen FD from epoll
+       set", daemon.c:5531 of 0.9.75; an open MHD defect). It aborted a SIGTERM
+       once in CI, with 2,000 idle connections (tests/hostile t_slow). poll's
+       quiesce only signals the workers. Measured (bench/http.sh): 42.5k req/s
+       on /v1/solve against 71.8k on /healthz, as with epoll (38.7k-42.8k
+       against 67.6k-82.3k); 2,000 idle connections: others served within
+       4 ms (epoll: 1 ms). */
+    unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_POLL | MHD_ALLOW_SUSPEND_RESUME |
                      MHD_USE_ERROR_LOG | (ss.ss_family == AF_INET6 ? MHD_USE_IPv6 : 0);
     /* No MHD_OPTION_LISTENING_ADDRESS_REUSE: left out, MHD sets SO_REUSEADDR
        (a restart binds at once despite TIME_WAIT); given as 1 it would add
