@@ -393,17 +393,9 @@ static void soyuz_friction(const char *path)
     free(text);
     if (!sys) { fprintf(stderr, "soyuz with friction: %s at %s\n", err.message, err.pointer); return; }
     gx_solution *sol = gx_solution_new();
-    enum { REPS = 21 };
-    double t[REPS];
-    const int K = 20000;
-    for (int r = 0; r < REPS; r++) {
-        double t0 = now();
-        for (int k = 0; k < K; k++) gx_solve(sys, sol, NULL);
-        t[r] = (now() - t0) / K;
-    }
-    qsort(t, REPS, sizeof *t, cmp);
+    double t = time_solve(sys, sol, 21, 0.05);
     printf("  with friction in the 4 ball joints, 5 fixed-point iterations (%d ran, history recorded): %.3f us\n",
-           sol->friction.iterations, 1e6 * t[REPS / 2]);
+           sol->friction.iterations, 1e6 * t);
     gx_system_free(sys);
     gx_solution_free(sol);
 }

@@ -381,7 +381,7 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
     gx_ps_total(&ks, F->K);
     gx_ps_total(&rs, rigid);
     rigid_into(F->K, rigid);
-    gx_ps_total(&ts, F->t);
+    gx_ps_total(&ts, F->u0);
     for (int k = 0; k < 3; k++) F->K[7 * k] += sys->m0;
     for (int a = 0; a < 3; a++)
         for (int c = 0; c < 3; c++) F->K[6 * (3 + a) + 3 + c] += sys->I0[3 * a + c];
@@ -389,7 +389,6 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
         gx_fail(err, GX_ILL_CONDITIONED, "", "the carrier's effective inertia cannot be factored in double precision");
         return -1;
     }
-    memcpy(F->u0, F->t, sizeof F->t);
     carrier_solve(F, F->u0);
     r0max = sqrt(r0max);
     for (int k = 0; k < 3; k++) {

@@ -77,8 +77,8 @@ typedef struct gx_factor {
     double *pb;                 /* per load P_i β_i of the current right-hand side (6) */
     double *pg;                 /* the same for gx_factor_solve's (6) */
     unsigned char *ball;        /* per load: P_i has its translation block only */
-    double t[6];                /* the carrier's right-hand side K v = t of the current b */
-    double u0[6];               /* K⁻¹ t: q̈_0 − a0 of the solution without friction */
+    double u0[6];               /* K⁻¹ t, t the carrier's right-hand side of the factor pass's b:
+                                   q̈_0 − a0 of the solution without friction */
     double K[36], LK[36];       /* carrier's effective inertia and its factor */
     /* dense */
     double *A;                  /* n×n, row-major; lower triangle holds the factor */

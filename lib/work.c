@@ -14,7 +14,8 @@
    4 KiB of each of its arrays (10⁶ loads, warm: 1.1× faster with huge pages;
    a first solve gains more, having fewer pages to fault in). Where the kernel
    gives transparent huge pages on request (its "madvise" mode, Debian's
-   default), the whole 2 MiB pages inside the block are asked for. A hint only: an old kernel or a failure changes nothing. */
+   default), the whole 2 MiB pages inside the block are asked for. A hint
+   only: an old kernel or a failure changes nothing. */
 void gx_advise_huge(void *p, size_t bytes)
 {
 #ifdef MADV_HUGEPAGE
