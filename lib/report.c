@@ -86,6 +86,51 @@ static int solution_reserve(gx_solution *s, const struct gx_system *sys)
     return 0;
 }
 
+/* Only %s and %d: the friction warnings, which the forced five-iteration
+   solve of make bench raises each time. vsnprintf costs 1.6k instructions
+   there, for libquadmath (LAPACK's runtime) registers a printf modifier, and
+   that sends every printf of the process down glibc's positional path. */
+static int plain_format(const char *f)
+{
+    while ((f = strchr(f, '%')) != NULL) {
+        if (f[1] != 's' && f[1] != 'd') return 0;
+        f += 2;
+    }
+    return 1;
+}
+
+static size_t append(char *out, size_t cap, size_t n, const char *s, size_t len)
+{
+    if (len > cap - 1 - n) len = cap - 1 - n;
+    memcpy(out + n, s, len);
+    return n + len;
+}
+
+static void format_plain(char *out, size_t cap, const char *f, va_list ap)
+{
+    size_t n = 0;
+    for (;;) {
+        const char *p = strchr(f, '%');
+        n = append(out, cap, n, f, p ? (size_t)(p - f) : strlen(f));
+        if (!p) break;
+        char num[16];
+        const char *a;
+        if (p[1] == 's') {
+            a = va_arg(ap, const char *);
+        } else {
+            int v = va_arg(ap, int), k = (int)sizeof num - 1;
+            unsigned u = v < 0 ? 0u - (unsigned)v : (unsigned)v;
+            num[k] = 0;
+            do num[--k] = (char)('0' + u % 10); while ((u /= 10) != 0);
+            if (v < 0) num[--k] = '-';
+            a = num + k;
+        }
+        n = append(out, cap, n, a, strlen(a));
+        f = p + 2;
+    }
+    out[n] = 0;
+}
+
 static void warn(gx_solution *s, const char *code, const char *pointer, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
@@ -104,7 +149,8 @@ static void warn(gx_solution *s, const char *code, const char *pointer, const ch
     wn->pointer[np] = 0;
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(wn->message, sizeof wn->message, fmt, ap);
+    if (plain_format(fmt)) format_plain(wn->message, sizeof wn->message, fmt, ap);
+    else vsnprintf(wn->message, sizeof wn->message, fmt, ap);
     va_end(ap);
 }
 

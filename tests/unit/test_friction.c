@@ -760,6 +760,21 @@ static void test_max_iterations_two(void **state)
         assert_int_equal((int)s->friction.n_history, 3);
         gx_system_free(sys);
     }
+    /* the message's count, one digit and two (report.c formats it itself) */
+    for (int it = 2; it <= 12; it += 10) {
+        gx_system *sys = rod(s, 0.6, -9.81, GX_FRICTION_FIXED_POINT, it, &err);
+        char want[96];
+        snprintf(want, sizeof want, "friction iteration stopped after %d iterations without reaching the tolerance", it);
+        int seen = 0;
+        for (size_t k = 0; k < s->n_warnings; k++) {
+            if (strcmp(s->warnings[k].code, "friction_not_converged")) continue;
+            assert_string_equal(s->warnings[k].message, want);
+            assert_string_equal(s->warnings[k].pointer, "/options/friction");
+            seen = 1;
+        }
+        assert_true(seen);
+        gx_system_free(sys);
+    }
     gx_solution_free(s);
 }
 
