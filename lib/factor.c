@@ -117,23 +117,22 @@ static inline void downdate(double (*M)[6], const double (*V)[6], int k)
     }
 }
 
-/* All three rotations free (a ball joint): F = [0 E], so with 𝓜_p = [[A, B], [Bᵀ, C]]
-   P = [[A − B C⁻¹ Bᵀ, 0], [0, 0]], the rotation block exactly zero. */
-static int articulate_ball(double (*M)[6])
+/* All three rotations free (a ball joint): F = [0 E], so with 𝓜_p = [[mE, B], [Bᵀ, C]]
+   P = [[mE − B C⁻¹ Bᵀ, 0], [0, 0]], the rotation block exactly zero. Only the
+   translation block is formed (pmv and add_shifted_ball read no more of a
+   ball's P): B and C straight from the load, as gx_pole_inertia lays them out. */
+static int articulate_ball(const gx_load *ld, double (*P)[6])
 {
-    double C[3][3], W[3][3];
+    const double m = ld->m, *r = ld->rho;
+    double rr = v3_dot(r, r), C[3][3], W[3][3] = {{0, -m * r[2], m * r[1]}, {m * r[2], 0, -m * r[0]},
+                                                   {-m * r[1], m * r[0], 0}};
     for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) C[i][j] = M[3 + i][3 + j];
+        for (int j = 0; j < 3; j++) C[i][j] = ld->I[3 * i + j] + m * ((i == j ? rr : 0.0) - r[i] * r[j]);
     int bad = chol_small(&C[0][0], &C[0][0], 3, 3);
     if (bad) return bad;
-    for (int a = 0; a < 3; a++) {
-        W[a][0] = M[a][3]; W[a][1] = M[a][4]; W[a][2] = M[a][5];
-        fwd_small(&C[0][0], 3, 3, W[a]);
-    }
+    for (int a = 0; a < 3; a++) fwd_small(&C[0][0], 3, 3, W[a]);
     for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++) M[a][b] -= v3_dot(W[a], W[b]);
-    for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++) M[a][3 + b] = M[3 + a][b] = M[3 + a][3 + b] = 0.0;
+        for (int b = 0; b < 3; b++) P[a][b] = (a == b ? m : 0.0) - v3_dot(W[a], W[b]);
     return 0;
 }
 
@@ -145,7 +144,6 @@ static int articulate(const gx_load *ld, int nt, int nr, double (*M)[6], double 
 {
     int k = nt + nr;
     if (!k) return 0;
-    if (nt == 0 && nr == 3) return articulate_ball(M);
     double U[6][6], G[6][6];
     const double *d[6];
     for (int j = 0; j < nt; j++) {
@@ -340,11 +338,16 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
         /* formed in place: a copy from the stack would read back in 16-byte
            loads what the kernels stored in 8, which the stores cannot forward */
         double (*M)[6] = (double (*)[6])(F->P + 36 * i);
-        gx_pole_inertia(ld, M);
         int ft = L->stick_v[i] ? 0 : ld->nfv, fr = L->stick_w[i] ? 0 : ld->nfw;
         int ball = ft == 0 && fr == 3;
         double V[6][6];
-        int bad = articulate(ld, ft, fr, M, V);
+        int bad;
+        if (ball) {
+            bad = articulate_ball(ld, M);
+        } else {
+            gx_pole_inertia(ld, M);
+            bad = articulate(ld, ft, fr, M, V);
+        }
         if (bad) {
             char p[64];
             snprintf(p, sizeof p, "/loads/%zu/joint", i);
@@ -353,7 +356,8 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
                     bad);
             return -1;
         }
-        double tr = M[0][0] + M[1][1] + M[2][2] + M[3][3] + M[4][4] + M[5][5];
+        double tr = M[0][0] + M[1][1] + M[2][2];
+        if (!ball) tr = tr + M[3][3] + M[4][4] + M[5][5];
         if (tr > dinv) dinv = tr;
         double row = block_norms(ld, L, i, n, s);
         anorm = row > anorm ? row : anorm;
@@ -415,7 +419,7 @@ static inline const double (*dual_rows(const struct gx_system *sys, const gx_lay
    every joint's R, M (xs), the accelerations q̈ unless q is NULL (a friction
    iteration needs only the joints), and with dz the least constraint min ΔZ
    as gx_min_delta_z has it (the history's, at no sweep of its own). */
-static void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
+static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
                        const double *Qf, const double *base, const double *N, const double *ph, const double *u,
                        int add, double *x, double *q, double *xs, double *dz)
 {
@@ -524,7 +528,9 @@ void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_
     }
     gx_ps_total(&us, u);
     for (int k = 0; k < 6; k++) u[k] += F->u0[k];
-    back_sweep(F, sys, L, Pf, Qf, F->pb, N, ph, u, 0, x, q, xs, dz);
+    /* an iteration's sweep (no q̈) compiled apart from the round's last */
+    if (q) back_sweep(F, sys, L, Pf, Qf, F->pb, N, ph, u, 0, x, q, xs, dz);
+    else back_sweep(F, sys, L, NULL, NULL, F->pb, N, ph, u, 0, x, NULL, xs, dz);
 }
 
 /* The first sweep of a solve for any right-hand side y (rows): P_i β_i into

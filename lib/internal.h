@@ -6,6 +6,13 @@
 #include "gaussrx.h"
 #include <stdarg.h>
 
+/* For a kernel whose callers pass constants that should specialise it. */
+#if defined(__GNUC__)
+#define GX_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define GX_ALWAYS_INLINE inline
+#endif
+
 
 /* A load as the solver sees it: everything in carrier coordinates. The
    array is aligned to cache lines and each load fills whole lines (model.c),

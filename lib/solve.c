@@ -210,11 +210,12 @@ double gx_min_delta_z(const struct gx_system *sys, const struct gx_work *w, doub
 static inline void joint_friction(const struct gx_system *sys, const struct gx_work *w, size_t i, double *force,
                                   double *moment)
 {
-    v3_zero(force);
-    v3_zero(moment);
     if (w->fric) {
         v3_set(force, w->Pf + 3 * i);
         v3_set(moment, w->Qf + 3 * i);
+    } else {
+        v3_zero(force);
+        v3_zero(moment);
     }
     if (w->kind_v[i] == GX_CH_STUCK || w->kind_w[i] == GX_CH_STUCK) {
         double R[3], M[3], Hv[3], Hw[3];
