@@ -290,6 +290,9 @@ int gx_channels_update(const struct gx_system *sys, struct gx_work *w)
     for (size_t i = 0; i < sys->n; i++) {
         const gx_load *ld = &sys->loads[i];
         if (!w->lay.held[i] || !ld->has_friction) continue;
+        /* a channel that slips with a velocity keeps its direction */
+        int kv = w->kind_v[i], kw = w->kind_w[i];
+        if ((kv == GX_CH_NONE || kv == GX_CH_VELOCITY) && (kw == GX_CH_NONE || kw == GX_CH_VELOCITY)) continue;
         double lin[3], ang[3], R[3], M[3], Hv[3], Hw[3];
         gx_rel_acc(sys, i, w->q, 1, lin, ang);
         gx_reaction_split(sys, &w->lay, i, w->x, R, M, Hv, Hw);

@@ -293,7 +293,7 @@ static void channels_init(const struct gx_system *sys, struct gx_work *w, int *a
         w->kind_v[i] = w->kind_w[i] = GX_CH_NONE;
         if (!w->held[i] || !ld->has_friction) continue;
         double lin[3], ang[3], u[3];
-        gx_rel_acc(sys, i, w->q, 1, lin, ang);
+        int acc = 0;   /* the relative acceleration, where a velocity is zero */
         for (int ch = 0; ch < 2; ch++) {
             int nf = ch ? ld->nfw : ld->nfv;
             if (!nf || (ch && !(ld->rf > 0))) continue;
@@ -303,6 +303,7 @@ static void channels_init(const struct gx_system *sys, struct gx_work *w, int *a
             gx_project(F, nf, ch ? ld->wrel : ld->vrel, u);
             double s = v3_norm(u);
             if (s > ZERO_VELOCITY) { *kind = GX_CH_VELOCITY; v3_scale(dir, 1.0 / s, u); continue; }
+            if (!acc) { gx_rel_acc(sys, i, w->q, 1, lin, ang); acc = 1; }
             gx_project(F, nf, ch ? ang : lin, u);
             s = v3_norm(u);
             if (s > ZERO_IMPENDING) { *kind = GX_CH_IMPENDING; v3_scale(dir, 1.0 / s, u); }
