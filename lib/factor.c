@@ -34,16 +34,20 @@
    pivot + 1, or 0. */
 static int chol_small(const double *src, double *a, int n, int ld)
 {
+#pragma GCC unroll 6
     for (int j = 0; j < n; j++) {
         double *aj = a + j * ld;
         double d = src[j * ld + j];
+#pragma GCC unroll 6
         for (int k = 0; k < j; k++) d -= aj[k] * aj[k];
         if (!(d > 0.0) || !isfinite(d)) return j + 1;
         double r = 1.0 / sqrt(d);
         aj[j] = r;
+#pragma GCC unroll 6
         for (int i = j + 1; i < n; i++) {
             double *ai = a + i * ld;
             double s = src[i * ld + j];
+#pragma GCC unroll 6
             for (int k = 0; k < j; k++) s -= ai[k] * aj[k];
             ai[j] = s * r;
         }
@@ -293,12 +297,18 @@ static void carrier_solve_group(const gx_factor *F, double *const *v, int m)
     double X[6][4];
     for (int i = 0; i < 6; i++)
         for (int c = 0; c < 4; c++) X[i][c] = c < m ? v[c][i] : 0.0;
+    /* unrolled whole, so that X stays in registers (GCC leaves these
+       triangular loops rolled, X on the stack, each step a store and reload) */
+#pragma GCC unroll 6
     for (int i = 0; i < 6; i++) {
+#pragma GCC unroll 6
         for (int k = 0; k < i; k++)
             for (int c = 0; c < 4; c++) X[i][c] -= l[6 * i + k] * X[k][c];
         for (int c = 0; c < 4; c++) X[i][c] *= l[6 * i + i];
     }
+#pragma GCC unroll 6
     for (int i = 5; i >= 0; i--) {
+#pragma GCC unroll 6
         for (int k = i + 1; k < 6; k++)
             for (int c = 0; c < 4; c++) X[i][c] -= l[6 * k + i] * X[k][c];
         for (int c = 0; c < 4; c++) X[i][c] *= l[6 * i + i];
