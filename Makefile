@@ -59,6 +59,9 @@ $(BUILD)/tests/%: tests/unit/%.c $(UNIT_HELPERS) $(wildcard tests/unit/*.h) $(BU
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Itests/unit -o $@ $< $(UNIT_HELPERS) $(BUILD)/libgaussrx.a $(LDFLAGS) -lcmocka $(LDLIBS)
 
+# test_log includes the daemon's log.c itself (white-box)
+$(BUILD)/tests/test_log: server/log.c server/log.h server/config.h
+
 unit: $(UNIT_BIN)
 	@set -e; for t in $(UNIT_BIN); do echo "== $$t"; ./$$t; done
 

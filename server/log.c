@@ -27,6 +27,22 @@ static void put(gxd_line *l, const char *s, size_t n)
 
 static void putc_(gxd_line *l, char c) { put(l, &c, 1); }
 
+/* Decimal digits of v, at least width of them (zero-padded), ending at end;
+   returns where they start. By hand: LAPACK's Fortran runtime registers a
+   printf modifier (libquadmath), which sends every printf of the process
+   down glibc's slow positional path, and a request line has nine numbers. */
+static char *digits(char *end, uint64_t v, int width)
+{
+    char *p = end;
+    int n = 0;
+    do {
+        *--p = (char)('0' + v % 10);
+        v /= 10;
+        n++;
+    } while (v != 0 || n < width);
+    return p;
+}
+
 /* Bytes outside printable ASCII become \u00XX: the line stays valid JSON (and
    one line) whatever a client put in a path. */
 static void put_escaped(gxd_line *l, const char *s, size_t n)
@@ -83,7 +99,14 @@ static size_t format_time(char *out)
         strftime(cached, sizeof cached, "%Y-%m-%dT%H:%M:%S", &tm);
         cached_sec = ts.tv_sec;
     }
-    return (size_t)sprintf(out, "%s.%03ldZ", cached, ts.tv_nsec / 1000000L);
+    size_t n = strlen(cached);
+    char ms[4], *d = digits(ms + 3, (uint64_t)(ts.tv_nsec / 1000000L), 3);
+    memcpy(out, cached, n);
+    out[n] = '.';
+    memcpy(out + n + 1, d, 3);
+    out[n + 4] = 'Z';
+    out[n + 5] = 0;
+    return n + 5;
 }
 
 void gxd_line_begin(gxd_line *l, const char *level, const char *event)
@@ -124,27 +147,29 @@ void gxd_line_str(gxd_line *l, const char *key, const char *val)
 
 void gxd_line_uint(gxd_line *l, const char *key, uint64_t v)
 {
-    char num[24];
-    int n = snprintf(num, sizeof num, "%llu", (unsigned long long)v);
+    char num[24], *d = digits(num + sizeof num, v, 1);
     put_key(l, key);
-    put(l, num, (size_t)n);
+    put(l, d, (size_t)(num + sizeof num - d));
 }
 
 void gxd_line_int(gxd_line *l, const char *key, long long v)
 {
-    char num[24];
-    int n = snprintf(num, sizeof num, "%lld", v);
+    char num[24], *d = digits(num + sizeof num, v < 0 ? 0u - (uint64_t)v : (uint64_t)v, 1);
+    if (v < 0)
+        *--d = '-';
     put_key(l, key);
-    put(l, num, (size_t)n);
+    put(l, d, (size_t)(num + sizeof num - d));
 }
 
+/* ns as milliseconds with three decimals (microseconds) */
 void gxd_line_ms(gxd_line *l, const char *key, uint64_t ns)
 {
-    char num[32];
-    int n = snprintf(num, sizeof num, "%llu.%03llu", (unsigned long long)(ns / 1000000u),
-                     (unsigned long long)(ns / 1000u % 1000u));
+    char num[32], *end = num + sizeof num;
+    char *d = digits(end - 4, ns / 1000000u, 1);
+    end[-4] = '.';
+    digits(end, ns / 1000u % 1000u, 3);
     put_key(l, key);
-    put(l, num, (size_t)n);
+    put(l, d, (size_t)(end - d));
 }
 
 void gxd_line_end(gxd_line *l)
