@@ -429,9 +429,10 @@ static inline const double (*dual_rows(const struct gx_system *sys, const gx_lay
    every joint's R, M (xs), the accelerations q̈ unless q is NULL (a friction
    iteration needs only the joints), and with dz the least constraint min ΔZ
    as gx_min_delta_z has it (the history's, at no sweep of its own). */
-static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                       const double *Qf, const double *base, const double *N, const double *ph, const double *u,
-                       int add, double *x, double *q, double *xs, double *dz)
+static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx_layout *L,
+                                        const double *Pf, const double *Qf, const double *base, const double *N,
+                                        const double *ph, const double *u, int add, double *x, double *q,
+                                        double *xs, double *dz)
 {
     double f0[6], z0f[6] = {0, 0, 0, 0, 0, 0}, z = 0;
     gx_psum fs;
