@@ -124,19 +124,16 @@ static inline void downdate(double (*M)[6], const double (*V)[6], int k)
 /* All three rotations free (a ball joint): F = [0 E], so with 𝓜_p = [[mE, B], [Bᵀ, C]]
    P = [[mE − B C⁻¹ Bᵀ, 0], [0, 0]], the rotation block exactly zero. Only the
    translation block is formed (pmv and add_shifted_ball read no more of a
-   ball's P): B and C straight from the load, as gx_pole_inertia lays them out. */
+   ball's P), from 𝓜_p's blocks rather than 𝓜_p itself. */
 static int articulate_ball(const gx_load *ld, double (*P)[6])
 {
-    const double m = ld->m, *r = ld->rho;
-    double rr = v3_dot(r, r), C[3][3], W[3][3] = {{0, -m * r[2], m * r[1]}, {m * r[2], 0, -m * r[0]},
-                                                   {-m * r[1], m * r[0], 0}};
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) C[i][j] = ld->I[3 * i + j] + m * ((i == j ? rr : 0.0) - r[i] * r[j]);
+    double W[3][3], C[3][3];   /* W: B's rows, then L⁻¹ applied to each */
+    gx_pole_blocks(ld, W, C);
     int bad = chol_small(&C[0][0], &C[0][0], 3, 3);
     if (bad) return bad;
     for (int a = 0; a < 3; a++) fwd_small(&C[0][0], 3, 3, W[a]);
     for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++) P[a][b] = (a == b ? m : 0.0) - v3_dot(W[a], W[b]);
+        for (int b = 0; b < 3; b++) P[a][b] = (a == b ? ld->m : 0.0) - v3_dot(W[a], W[b]);
     return 0;
 }
 
