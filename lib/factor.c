@@ -314,6 +314,84 @@ static void carrier_solve_group(const gx_factor *F, double *const *v, int m)
         for (int i = 0; i < 6; i++) v[c][i] = X[i][c];
 }
 
+/* A load between the two halves of its factor step. */
+typedef struct pending {
+    size_t i;
+    int n, ft, fr, ball;
+    double V[6][6];
+} pending;
+
+/* The first half: 𝓜_p articulated into P_i (in F->P) through the joint's free
+   directions, V their rank-k factor. */
+static int articulate_load(gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i, int n,
+                           pending *c, gx_error *err)
+{
+    const gx_load *ld = &sys->loads[i];
+    /* formed in place: a copy from the stack would read back in 16-byte
+       loads what the kernels stored in 8, which the stores cannot forward */
+    double (*M)[6] = (double (*)[6])(F->P + 36 * i);
+    int ft = L->stick_v[i] ? 0 : ld->nfv, fr = L->stick_w[i] ? 0 : ld->nfw;
+    int ball = ft == 0 && fr == 3;
+    int bad;
+    if (ball) {
+        bad = articulate_ball(ld, M);
+    } else {
+        gx_pole_inertia(ld, M);
+        bad = articulate(ld, ft, fr, M, c->V);
+    }
+    if (bad) {
+        char p[64];
+        snprintf(p, sizeof p, "/loads/%zu/joint", i);
+        gx_fail(err, GX_ILL_CONDITIONED, p,
+                "the joint block of load %zu cannot be factored in double precision (free direction %d)", i, bad);
+        return -1;
+    }
+    c->i = i;
+    c->n = n;
+    c->ft = ft;
+    c->fr = fr;
+    c->ball = ball;
+    return 0;
+}
+
+typedef struct factor_sums {
+    double s[6], r0max, anorm, dinv;
+    gx_psum ks, ts, rs;
+} factor_sums;
+
+/* The second half: load i's share of K, of the bounds and of the right-hand side. */
+static GX_ALWAYS_INLINE void finish_load(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const pending *c,
+                        double *b, factor_sums *fs)
+{
+    size_t i = c->i;
+    int n = c->n, ball = c->ball;
+    const gx_load *ld = &sys->loads[i];
+    const double (*M)[6] = P_of(F, i);
+    double tr = M[0][0] + M[1][1] + M[2][2];
+    if (!ball) tr = tr + M[3][3] + M[4][4] + M[5][5];
+    if (tr > fs->dinv) fs->dinv = tr;
+    double row = block_norms(ld, L, i, n, fs->s);
+    fs->anorm = row > fs->anorm ? row : fs->anorm;
+    double rr = v3_dot(ld->r0, ld->r0);
+    fs->r0max = rr > fs->r0max ? rr : fs->r0max;
+    F->ball[i] = (unsigned char)ball;
+    if (ball) {
+        add_shifted_ball(fs->ks.cur, M, ld->r0);
+    } else {
+        add_rigid(fs->rs.cur, ld);
+        sub_free(fs->ks.cur, (const double (*)[6])c->V, c->ft + c->fr, ld->r0);
+        gx_ps_next(&fs->rs);
+    }
+    if (b) {
+        double xi[6];
+        const double (*e)[3] = (const double (*)[3])L->e[L->off[i]];
+        gx_xi(ld, sys->a0, NULL, NULL, xi);
+        rhs_load(F, i, ld, e, L->ntr[i], n, L->ax[i], xi, b + L->off[i], F->pb + 6 * i, fs->ts.cur);
+        gx_ps_next(&fs->ts);
+    }
+    gx_ps_next(&fs->ks);
+}
+
 /* One sweep: the layout's rows (its marks are set), P_i, K, the bounds of the
    condition estimate and, when b is given, the right-hand side without
    friction (the first solve of a layout). */
@@ -328,71 +406,37 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
     /* ‖A‖₁ ≤ max_j Σ_k |D_jk| + s·m: row j of H𝓜₀⁻¹Hᵀ sums to at most s·|𝓜₀⁻¹h_j|,
        s = Σ_k |h_k| from this pass and m bounding |𝓜₀⁻¹h_j| elementwise: |h_j| ≤ 1
        in its linear part and ≤ max(1, |r0|) in its angular part */
-    double s[6] = {0, 0, 0, 0, 0, 0}, r0max = 1.0;
-    gx_psum ks, ts, rs;
-    gx_ps_init(&ks, 36);
-    gx_ps_init(&ts, 6);
-    gx_ps_init(&rs, 10);
-    double anorm = 0.0, dinv = 0.0;
+    factor_sums fs;   /* no initialiser: it would clear the partial sums' levels (41 KB) too */
+    for (int k = 0; k < 6; k++) fs.s[k] = 0.0;
+    fs.r0max = 1.0;
+    fs.anorm = fs.dinv = 0.0;
+    gx_ps_init(&fs.ks, 36);
+    gx_ps_init(&fs.ts, 6);
+    gx_ps_init(&fs.rs, 10);
+    /* software-pipelined: load i's articulation, whose pivots are a chain of
+       square roots and divisions, is issued before load i−1's sums, which
+       then do not wait on it */
+    pending pd[2];
+    int cur = 0, have = 0;
     size_t next = 0;
     for (size_t i = 0; i < sys->n; i++) {
         next = gx_layout_load(L, sys, i, next);
         int n = lay_rows(L, i);
         if (!n) continue;
-        const gx_load *ld = &sys->loads[i];
-        const double (*e)[3] = (const double (*)[3])L->e[L->off[i]];
-        int nt = L->ntr[i];
-        /* formed in place: a copy from the stack would read back in 16-byte
-           loads what the kernels stored in 8, which the stores cannot forward */
-        double (*M)[6] = (double (*)[6])(F->P + 36 * i);
-        int ft = L->stick_v[i] ? 0 : ld->nfv, fr = L->stick_w[i] ? 0 : ld->nfw;
-        int ball = ft == 0 && fr == 3;
-        double V[6][6];
-        int bad;
-        if (ball) {
-            bad = articulate_ball(ld, M);
-        } else {
-            gx_pole_inertia(ld, M);
-            bad = articulate(ld, ft, fr, M, V);
-        }
-        if (bad) {
-            char p[64];
-            snprintf(p, sizeof p, "/loads/%zu/joint", i);
-            gx_fail(err, GX_ILL_CONDITIONED, p,
-                    "the joint block of load %zu cannot be factored in double precision (free direction %d)", i,
-                    bad);
-            return -1;
-        }
-        double tr = M[0][0] + M[1][1] + M[2][2];
-        if (!ball) tr = tr + M[3][3] + M[4][4] + M[5][5];
-        if (tr > dinv) dinv = tr;
-        double row = block_norms(ld, L, i, n, s);
-        anorm = row > anorm ? row : anorm;
-        double rr = v3_dot(ld->r0, ld->r0);
-        r0max = rr > r0max ? rr : r0max;
-        F->ball[i] = ball;
-        if (ball) {
-            add_shifted_ball(ks.cur, (const double (*)[6])M, ld->r0);
-        } else {
-            add_rigid(rs.cur, ld);
-            sub_free(ks.cur, (const double (*)[6])V, ft + fr, ld->r0);
-            gx_ps_next(&rs);
-        }
-        if (b) {
-            double xi[6];
-            gx_xi(ld, sys->a0, NULL, NULL, xi);
-            rhs_load(F, i, ld, e, nt, n, L->ax[i], xi, b + L->off[i], F->pb + 6 * i, ts.cur);
-            gx_ps_next(&ts);
-        }
-        gx_ps_next(&ks);
+        if (articulate_load(F, sys, L, i, n, &pd[cur], err)) return -1;
+        if (have) finish_load(F, sys, L, &pd[cur ^ 1], b, &fs);
+        have = 1;
+        cur ^= 1;
     }
+    if (have) finish_load(F, sys, L, &pd[cur ^ 1], b, &fs);
+    double *s = fs.s, anorm = fs.anorm, dinv = fs.dinv, r0max = fs.r0max;
     L->n_rows = next;
     F->n = next;
     double rigid[10];
-    gx_ps_total(&ks, F->K);
-    gx_ps_total(&rs, rigid);
+    gx_ps_total(&fs.ks, F->K);
+    gx_ps_total(&fs.rs, rigid);
     rigid_into(F->K, rigid);
-    gx_ps_total(&ts, F->u0);
+    gx_ps_total(&fs.ts, F->u0);
     for (int k = 0; k < 3; k++) F->K[7 * k] += sys->m0;
     for (int a = 0; a < 3; a++)
         for (int c = 0; c < 3; c++) F->K[6 * (3 + a) + 3 + c] += sys->I0[3 * a + c];
