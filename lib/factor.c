@@ -209,6 +209,11 @@ static void rigid_into(double *K, const double *c)
         }
 }
 
+/* The sums into K are kept for its lower triangle only, row by row (K_ac at
+   a(a+1)/2 + c, c ≤ a): the carrier's Cholesky reads no more, and K is
+   symmetric term by term, so the upper triangle is the lower's mirror. */
+#define TRI(a, c) ((a) * ((a) + 1) / 2 + (c))
+
 /* K −= g gᵀ for g = Ψᵀv = (v_f, v_n + r0 × v_f), each row of V. */
 static inline void sub_free(double *K, const double (*V)[6], int k, const double *r)
 {
@@ -218,7 +223,7 @@ static inline void sub_free(double *K, const double (*V)[6], int k, const double
         v3_set(g, V[j]);
         v3_add(g + 3, V[j] + 3, t);
         for (int a = 0; a < 6; a++)
-            for (int c = 0; c < 6; c++) K[6 * a + c] -= g[a] * g[c];
+            for (int c = 0; c <= a; c++) K[TRI(a, c)] -= g[a] * g[c];
     }
 }
 
@@ -232,12 +237,18 @@ static inline void add_shifted_ball(double *K, const double (*P)[6], const doubl
         double col[3] = {Z[0][j], Z[1][j], Z[2][j]};
         v3_cross(c, r, col);
         for (int i = 0; i < 3; i++) {
-            K[6 * i + j] += P[i][j];
-            K[6 * i + 3 + j] += Z[i][j];
-            K[6 * (3 + j) + i] += Z[i][j];
-            K[6 * (3 + i) + 3 + j] += c[i];
+            if (i >= j) K[TRI(i, j)] += P[i][j];
+            K[TRI(3 + j, i)] += Z[i][j];
+            if (i >= j) K[TRI(3 + i, 3 + j)] += c[i];
         }
     }
+}
+
+/* K from its lower triangle's sums */
+static void unpack_tri(const double *t, double *K)
+{
+    for (int a = 0; a < 6; a++)
+        for (int c = 0; c <= a; c++) K[6 * a + c] = K[6 * c + a] = t[TRI(a, c)];
 }
 
 /* A bound of ‖D_i‖₁ (D_i = S_i Ω_i S_iᵀ, n rows): √n ‖D_i‖₂ ≤ √n trace Ω_i; and
@@ -410,7 +421,7 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
     for (int k = 0; k < 6; k++) fs.s[k] = 0.0;
     fs.r0max = 1.0;
     fs.anorm = fs.dinv = 0.0;
-    gx_ps_init(&fs.ks, 36);
+    gx_ps_init(&fs.ks, 21);
     gx_ps_init(&fs.ts, 6);
     gx_ps_init(&fs.rs, 10);
     /* software-pipelined: load i's articulation, whose pivots are a chain of
@@ -432,8 +443,9 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
     double *s = fs.s, anorm = fs.anorm, dinv = fs.dinv, r0max = fs.r0max;
     L->n_rows = next;
     F->n = next;
-    double rigid[10];
-    gx_ps_total(&fs.ks, F->K);
+    double rigid[10], tri[21];
+    gx_ps_total(&fs.ks, tri);
+    unpack_tri(tri, F->K);
     gx_ps_total(&fs.rs, rigid);
     rigid_into(F->K, rigid);
     gx_ps_total(&fs.ts, F->u0);
