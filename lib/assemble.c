@@ -37,6 +37,18 @@ size_t gx_layout_load(gx_layout *L, const struct gx_system *sys, size_t i, size_
     const gx_load *ld = &sys->loads[i];
     L->off[i] = r;
     if (!L->held[i]) { L->ntr[i] = L->nro[i] = L->ax[i] = 0; return r; }
+    if (!ld->dual && !L->stick_v[i] && !L->stick_w[i]) {
+        /* the common case, without loops: both bases whole, Bw's over Bv's
+           unused rows (the rows have three to spare: gx_work_reserve) */
+        int nt = ld->nv, nr = ld->nw;
+        memcpy(L->e[r], ld->Bv, sizeof ld->Bv);
+        memcpy(L->e[r + (size_t)nt], ld->Bw, sizeof ld->Bw);
+        L->ntr[i] = (unsigned char)nt;
+        L->nro[i] = (unsigned char)nr;
+        L->ax[i] = (unsigned char)(((nt == 3 && (ld->axes & GX_AX_V)) ? GX_AX_V : 0) |
+                                   ((nr == 3 && (ld->axes & GX_AX_W)) ? GX_AX_W : 0));
+        return r + (size_t)(nt + nr);
+    }
     {
         int nt = 0, nr = 0;
         if (ld->dual) {

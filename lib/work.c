@@ -74,7 +74,7 @@ int gx_work_reserve(struct gx_work *w, const struct gx_system *sys)
     if (sys->n_released && !w->q_before && GROW(w->q_before, 6 * (w->cap + 1))) return -1;
     if (w->cap_rows < rows) {
         size_t r = rows ? rows : 1;
-        if (GROW(L->e, r) || GROW(w->x, r) || GROW(w->b, r) || GROW(w->r, r)) return -1;
+        if (GROW(L->e, r + 3) || GROW(w->x, r) || GROW(w->b, r) || GROW(w->r, r)) return -1;
         w->cap_rows = rows;
     }
     /* dual rows only where a custom joint's directions are not orthonormal */
