@@ -74,50 +74,80 @@ static inline void bwd_small(const double *l, int n, int ld, double *x)
     }
 }
 
-static inline void mv6(const double (*M)[6], const double *v, double *out)
+/* Symmetric 6×6 blocks (𝓜_p, P_i, K's sums) are kept as their lower
+   triangle, row by row: element (a, c), c ≤ a, at a(a+1)/2 + c. Every one
+   is symmetric to the bit (𝓜_p is, and each step keeps it so), so the upper
+   triangle would be the lower's mirror: 21 numbers a load rather than 36. */
+#define TRI(a, c) ((a) * ((a) + 1) / 2 + (c))
+#define NTRI 21
+
+static inline double sym_at(const double *p, int a, int c)
 {
-    for (int i = 0; i < 6; i++)
-        out[i] = M[i][0] * v[0] + M[i][1] * v[1] + M[i][2] * v[2] + M[i][3] * v[3] + M[i][4] * v[4] +
-                 M[i][5] * v[5];
+    return a >= c ? p[TRI(a, c)] : p[TRI(c, a)];
 }
 
-static inline const double (*P_of(const gx_factor *F, size_t i))[6]
+/* out = M v, row by row in the order of a full row times v */
+static inline void smv6(const double *p, const double *v, double *out)
 {
-    return (const double (*)[6])(F->P + 36 * i);
+#pragma GCC unroll 6
+    for (int i = 0; i < 6; i++)
+        out[i] = sym_at(p, i, 0) * v[0] + sym_at(p, i, 1) * v[1] + sym_at(p, i, 2) * v[2] +
+                 sym_at(p, i, 3) * v[3] + sym_at(p, i, 4) * v[4] + sym_at(p, i, 5) * v[5];
+}
+
+static inline const double *P_of(const gx_factor *F, size_t i)
+{
+    return F->P + NTRI * i;
 }
 
 /* out = P_i v; a ball joint's P_i has its translation block only */
 static inline void pmv(const gx_factor *F, size_t i, const double *v, double *out)
 {
-    const double (*P)[6] = P_of(F, i);
+    const double *P = P_of(F, i);
     if (F->ball[i]) {
-        for (int a = 0; a < 3; a++) out[a] = P[a][0] * v[0] + P[a][1] * v[1] + P[a][2] * v[2];
+#pragma GCC unroll 3
+        for (int a = 0; a < 3; a++) out[a] = sym_at(P, a, 0) * v[0] + sym_at(P, a, 1) * v[1] + sym_at(P, a, 2) * v[2];
         out[3] = out[4] = out[5] = 0.0;
     } else {
-        mv6(P, v, out);
+        smv6(P, v, out);
     }
 }
 
+/* 𝓜_p at the load's pole, [[m E, B], [Bᵀ, C]] (gx_pole_blocks), packed */
+static inline void pole_inertia(const gx_load *ld, double *p)
+{
+    double B[3][3], C[3][3];
+    gx_pole_blocks(ld, B, C);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j <= i; j++) {
+            p[TRI(i, j)] = i == j ? ld->m : 0.0;
+            p[TRI(3 + i, 3 + j)] = C[i][j];
+        }
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) p[TRI(3 + a, b)] = B[b][a];
+}
+
 /* P = 𝓜_p − Σ_j v_j v_jᵀ, with the rank known (the loops then unroll) */
-static inline void downdate(double (*M)[6], const double (*V)[6], int k)
+static inline void downdate(double *M, const double (*V)[6], int k)
 {
     switch (k) {
     case 1:
         for (int a = 0; a < 6; a++)
-            for (int b = 0; b < 6; b++) M[a][b] -= V[0][a] * V[0][b];
+            for (int b = 0; b <= a; b++) M[TRI(a, b)] -= V[0][a] * V[0][b];
         break;
     case 2:
         for (int a = 0; a < 6; a++)
-            for (int b = 0; b < 6; b++) M[a][b] -= V[0][a] * V[0][b] + V[1][a] * V[1][b];
+            for (int b = 0; b <= a; b++) M[TRI(a, b)] -= V[0][a] * V[0][b] + V[1][a] * V[1][b];
         break;
     case 3:
         for (int a = 0; a < 6; a++)
-            for (int b = 0; b < 6; b++) M[a][b] -= V[0][a] * V[0][b] + V[1][a] * V[1][b] + V[2][a] * V[2][b];
+            for (int b = 0; b <= a; b++)
+                M[TRI(a, b)] -= V[0][a] * V[0][b] + V[1][a] * V[1][b] + V[2][a] * V[2][b];
         break;
     default:
         for (int j = 0; j < k; j++)
             for (int a = 0; a < 6; a++)
-                for (int b = 0; b < 6; b++) M[a][b] -= V[j][a] * V[j][b];
+                for (int b = 0; b <= a; b++) M[TRI(a, b)] -= V[j][a] * V[j][b];
     }
 }
 
@@ -125,7 +155,7 @@ static inline void downdate(double (*M)[6], const double (*V)[6], int k)
    P = [[mE − B C⁻¹ Bᵀ, 0], [0, 0]], the rotation block exactly zero. Only the
    translation block is formed (pmv and add_shifted_ball read no more of a
    ball's P), from 𝓜_p's blocks rather than 𝓜_p itself. */
-static int articulate_ball(const gx_load *ld, double (*P)[6])
+static int articulate_ball(const gx_load *ld, double *P)
 {
     double W[3][3], C[3][3];   /* W: B's rows, then L⁻¹ applied to each */
     gx_pole_blocks(ld, W, C);
@@ -133,7 +163,7 @@ static int articulate_ball(const gx_load *ld, double (*P)[6])
     if (bad) return bad;
     for (int a = 0; a < 3; a++) fwd_small(&C[0][0], 3, 3, W[a]);
     for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++) P[a][b] = (a == b ? ld->m : 0.0) - v3_dot(W[a], W[b]);
+        for (int b = 0; b <= a; b++) P[TRI(a, b)] = (a == b ? ld->m : 0.0) - v3_dot(W[a], W[b]);
     return 0;
 }
 
@@ -141,7 +171,7 @@ static int articulate_ball(const gx_load *ld, double (*P)[6])
    the free directions (the sliding ones unless they stick, the turning ones
    likewise), the v_j the rows of V (those of (U L⁻ᵀ)ᵀ; not for a ball joint).
    Returns the free direction of the first bad pivot + 1, or 0. */
-static int articulate(const gx_load *ld, int nt, int nr, double (*M)[6], double (*V)[6])
+static int articulate(const gx_load *ld, int nt, int nr, double *M, double (*V)[6])
 {
     int k = nt + nr;
     if (!k) return 0;
@@ -149,11 +179,13 @@ static int articulate(const gx_load *ld, int nt, int nr, double (*M)[6], double 
     const double *d[6];
     for (int j = 0; j < nt; j++) {
         d[j] = ld->Fv + 3 * j;
-        for (int c = 0; c < 6; c++) U[j][c] = M[c][0] * d[j][0] + M[c][1] * d[j][1] + M[c][2] * d[j][2];
+        for (int c = 0; c < 6; c++)
+            U[j][c] = sym_at(M, c, 0) * d[j][0] + sym_at(M, c, 1) * d[j][1] + sym_at(M, c, 2) * d[j][2];
     }
     for (int j = nt; j < k; j++) {
         d[j] = ld->Fw + 3 * (j - nt);
-        for (int c = 0; c < 6; c++) U[j][c] = M[c][3] * d[j][0] + M[c][4] * d[j][1] + M[c][5] * d[j][2];
+        for (int c = 0; c < 6; c++)
+            U[j][c] = sym_at(M, c, 3) * d[j][0] + sym_at(M, c, 4) * d[j][1] + sym_at(M, c, 5) * d[j][2];
     }
     for (int a = 0; a < k; a++)
         for (int b = 0; b <= a; b++) G[a][b] = v3_dot(d[a], U[b] + (a < nt ? 0 : 3));
@@ -194,7 +226,7 @@ static inline void add_rigid(double *c, const gx_load *ld)
     c[9] += In[8] + m * (pp - p[2] * p[2]);
 }
 
-/* The rigid sums into K as gx_pole_inertia lays an inertia out:
+/* The rigid sums into K as pole_inertia lays an inertia out:
    [[m E, [mρ'×]], [−[mρ'×], J]]. */
 static void rigid_into(double *K, const double *c)
 {
@@ -209,10 +241,8 @@ static void rigid_into(double *K, const double *c)
         }
 }
 
-/* The sums into K are kept for its lower triangle only, row by row (K_ac at
-   a(a+1)/2 + c, c ≤ a): the carrier's Cholesky reads no more, and K is
-   symmetric term by term, so the upper triangle is the lower's mirror. */
-#define TRI(a, c) ((a) * ((a) + 1) / 2 + (c))
+/* The sums into K are kept for its lower triangle only (TRI): the carrier's
+   Cholesky reads no more. */
 
 /* K −= g gᵀ for g = Ψᵀv = (v_f, v_n + r0 × v_f), each row of V. */
 static inline void sub_free(double *K, const double (*V)[6], int k, const double *r)
@@ -229,9 +259,11 @@ static inline void sub_free(double *K, const double (*V)[6], int k, const double
 
 /* The same for a ball joint's P = [[A, 0], [0, 0]]: Ψᵀ P Ψ = [[A, AY], [YᵀA, YᵀAY]],
    row i of AY being r0 × a_i and column j of Yᵀ(AY) r0 × (column j of AY). */
-static inline void add_shifted_ball(double *K, const double (*P)[6], const double *r)
+static inline void add_shifted_ball(double *K, const double *Pp, const double *r)
 {
-    double Z[3][3], c[3];
+    double Z[3][3], c[3], P[3][3];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) P[i][j] = sym_at(Pp, i, j);
     for (int i = 0; i < 3; i++) v3_cross(Z[i], r, P[i]);
     for (int j = 0; j < 3; j++) {
         double col[3] = {Z[0][j], Z[1][j], Z[2][j]};
@@ -340,14 +372,14 @@ static int articulate_load(gx_factor *F, const struct gx_system *sys, const gx_l
     const gx_load *ld = &sys->loads[i];
     /* formed in place: a copy from the stack would read back in 16-byte
        loads what the kernels stored in 8, which the stores cannot forward */
-    double (*M)[6] = (double (*)[6])(F->P + 36 * i);
+    double *M = F->P + NTRI * i;
     int ft = L->stick_v[i] ? 0 : ld->nfv, fr = L->stick_w[i] ? 0 : ld->nfw;
     int ball = ft == 0 && fr == 3;
     int bad;
     if (ball) {
         bad = articulate_ball(ld, M);
     } else {
-        gx_pole_inertia(ld, M);
+        pole_inertia(ld, M);
         bad = articulate(ld, ft, fr, M, c->V);
     }
     if (bad) {
@@ -377,9 +409,9 @@ static GX_ALWAYS_INLINE void finish_load(gx_factor *F, const struct gx_system *s
     size_t i = c->i;
     int n = c->n, ball = c->ball;
     const gx_load *ld = &sys->loads[i];
-    const double (*M)[6] = P_of(F, i);
-    double tr = M[0][0] + M[1][1] + M[2][2];
-    if (!ball) tr = tr + M[3][3] + M[4][4] + M[5][5];
+    const double *M = P_of(F, i);
+    double tr = M[TRI(0, 0)] + M[TRI(1, 1)] + M[TRI(2, 2)];
+    if (!ball) tr = tr + M[TRI(3, 3)] + M[TRI(4, 4)] + M[TRI(5, 5)];
     if (tr > fs->dinv) fs->dinv = tr;
     double row = block_norms(ld, L, i, n, fs->s);
     fs->anorm = row > fs->anorm ? row : fs->anorm;
@@ -409,7 +441,7 @@ static GX_ALWAYS_INLINE void finish_load(gx_factor *F, const struct gx_system *s
 static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layout *L, double *b, gx_error *err)
 {
     size_t cap = sys->n ? sys->n : 1;
-    if (GROW(F->P, F->cap_P, 36 * cap) || GROW(F->pb, F->cap_pb, 6 * cap) || GROW(F->pg, F->cap_pg, 6 * cap) ||
+    if (GROW(F->P, F->cap_P, NTRI * cap) || GROW(F->pb, F->cap_pb, 6 * cap) || GROW(F->pg, F->cap_pg, 6 * cap) ||
         GROW(F->ball, F->cap_ball, cap)) {
         gx_fail(err, GX_INTERNAL, "", "out of memory");
         return -1;
@@ -421,7 +453,7 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
     for (int k = 0; k < 6; k++) fs.s[k] = 0.0;
     fs.r0max = 1.0;
     fs.anorm = fs.dinv = 0.0;
-    gx_ps_init(&fs.ks, 21);
+    gx_ps_init(&fs.ks, NTRI);
     gx_ps_init(&fs.ts, 6);
     gx_ps_init(&fs.rs, 10);
     /* software-pipelined: load i's articulation, whose pivots are a chain of
@@ -443,7 +475,7 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
     double *s = fs.s, anorm = fs.anorm, dinv = fs.dinv, r0max = fs.r0max;
     L->n_rows = next;
     F->n = next;
-    double rigid[10], tri[21];
+    double rigid[10], tri[NTRI];
     gx_ps_total(&fs.ks, tri);
     unpack_tri(tri, F->K);
     gx_ps_total(&fs.rs, rigid);

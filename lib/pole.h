@@ -215,7 +215,7 @@ static inline double gx_pole_trace(const gx_load *ld)
 
 /* 𝓜_p: the load's spatial inertia about its pole, wrench = 𝓜_p (pole acceleration, ω̇):
    [[m E, B], [Bᵀ, C]], B = m[ρ×], C = I + m(|ρ|²E − ρρᵀ), ρ the pole from the
-   centre of mass. Its two blocks, for a caller that needs no more of it: */
+   centre of mass. Its two blocks (factor.c lays 𝓜_p out from them): */
 static inline void gx_pole_blocks(const gx_load *ld, double (*B)[3], double (*C)[3])
 {
     const double m = ld->m, *r = ld->rho;
@@ -225,18 +225,6 @@ static inline void gx_pole_blocks(const gx_load *ld, double (*B)[3], double (*C)
     B[0][0] = 0;          B[0][1] = -m * r[2];  B[0][2] = m * r[1];
     B[1][0] = m * r[2];   B[1][1] = 0;          B[1][2] = -m * r[0];
     B[2][0] = -m * r[1];  B[2][1] = m * r[0];   B[2][2] = 0;
-}
-
-static inline void gx_pole_inertia(const gx_load *ld, double (*M)[6])
-{
-    double B[3][3], C[3][3];
-    gx_pole_blocks(ld, B, C);
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) {
-            M[i][j] = i == j ? ld->m : 0.0;
-            M[3 + i][3 + j] = C[i][j];
-            M[i][3 + j] = M[3 + j][i] = B[i][j];
-        }
 }
 
 #endif
