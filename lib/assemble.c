@@ -148,11 +148,10 @@ void gx_residual(const struct gx_system *sys, const gx_layout *L, const double *
         if (!n) continue;
         const gx_load *ld = &sys->loads[i];
         const double *qi = q + 6 * (i + 1);
-        double rel[6], p0[6], t[3];
+        double rel[6], p0[6];
         /* J_i q̈ + c_i over all six directions: pole(q̈_i) − Ψ_i q̈_0 + c_i */
         gx_psi(ld->r0, q, p0);
-        v3_cross(t, qi + 3, ld->rho);
-        v3_add(rel, qi, t);
+        gx_pole_acc(ld, qi, qi + 3, rel);
         v3_sub(rel, rel, p0);
         v3_add(rel, rel, ld->cv);
         v3_sub(rel + 3, qi + 3, p0 + 3);
@@ -180,8 +179,7 @@ void gx_rel_acc(const struct gx_system *sys, size_t i, const double *q, int with
     const gx_load *ld = &sys->loads[i];
     const double *qi = q + 6 * (i + 1);
     double t[3];
-    v3_cross(t, qi + 3, ld->rho);
-    v3_add(lin, qi, t);
+    gx_pole_acc(ld, qi, qi + 3, lin);
     v3_sub(lin, lin, q);
     v3_cross(t, q + 3, ld->r0);
     v3_sub(lin, lin, t);

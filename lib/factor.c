@@ -580,15 +580,14 @@ void gx_structured_unit_response(const gx_factor *F, const struct gx_system *sys
                                  const double *g, double *ph, double *uh)
 {
     const gx_load *ld = &sys->loads[i];
-    double d[6], t[3], c[6];
+    double d[6], c[6];
     if (!lay_rows(L, i)) {
         memset(ph, 0, 6 * sizeof *ph);
         memset(uh, 0, 6 * sizeof *uh);
         return;
     }
     gx_wrench_acc(ld, g, d, d + 3);
-    v3_cross(t, d + 3, ld->rho);
-    v3_add(d, d, t);
+    gx_pole_acc(ld, d, d + 3, d);
     pmv(F, i, d, ph);
     for (int k = 0; k < 6; k++) c[k] = ph[k] - g[k];
     gx_psit(ld->r0, c, uh);

@@ -75,6 +75,15 @@ static inline void gx_psit(const double *r0, const double *w, double *out)
     v3_add(out + 3, w + 3, t);
 }
 
+/* The acceleration of the load's pole from its centre of mass's (lin, ang):
+   lin + ang × ρ (out may be lin). */
+static inline void gx_pole_acc(const gx_load *ld, const double *lin, const double *ang, double *out)
+{
+    double t[3];
+    v3_cross(t, ang, ld->rho);
+    v3_add(out, lin, t);
+}
+
 /* What the wrench w at the pole alone does to the load: its centre's
    acceleration lin = w/m and ω̇ = I⁻¹(ρ × w + w_ang). */
 static inline void gx_wrench_acc(const gx_load *ld, const double *w, double *lin, double *ang)
@@ -102,8 +111,7 @@ static inline void gx_xi(const gx_load *ld, const double *a0, const double *P, c
         v3_add(al, al, fl);
         v3_add(aw, aw, fw);
     }
-    v3_cross(t, aw, ld->rho);
-    v3_add(xi, al, t);
+    gx_pole_acc(ld, al, aw, xi);
     v3_cross(t, a0 + 3, ld->r0);
     v3_sub(xi, xi, t);
     v3_sub(xi, xi, a0);
