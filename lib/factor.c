@@ -399,6 +399,7 @@ static int articulate_load(gx_factor *F, const struct gx_system *sys, const gx_l
 
 typedef struct factor_sums {
     double s[6], r0max, anorm, dinv;
+    size_t dinv_load;
     gx_psum ks, ts, rs;
 } factor_sums;
 
@@ -412,7 +413,10 @@ static GX_ALWAYS_INLINE void finish_load(gx_factor *F, const struct gx_system *s
     const double *M = P_of(F, i);
     double tr = M[TRI(0, 0)] + M[TRI(1, 1)] + M[TRI(2, 2)];
     if (!ball) tr = tr + M[TRI(3, 3)] + M[TRI(4, 4)] + M[TRI(5, 5)];
-    if (tr > fs->dinv) fs->dinv = tr;
+    if (tr > fs->dinv) {
+        fs->dinv = tr;
+        fs->dinv_load = i;
+    }
     double row = block_norms(ld, L, i, n, fs->s);
     fs->anorm = row > fs->anorm ? row : fs->anorm;
     double rr = v3_dot(ld->r0, ld->r0);
@@ -453,6 +457,7 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
     for (int k = 0; k < 6; k++) fs.s[k] = 0.0;
     fs.r0max = 1.0;
     fs.anorm = fs.dinv = 0.0;
+    fs.dinv_load = 0;
     gx_ps_init(&fs.ks, NTRI);
     gx_ps_init(&fs.ts, 6);
     gx_ps_init(&fs.rs, 10);
@@ -496,6 +501,7 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
     }
     F->anorm = anorm;
     F->dinv_bound = dinv;
+    F->dinv_load = fs.dinv_load;
     /* A ⪰ D, so every Cholesky pivot of A is at least √λ_min(D) ≥ 1/√max trace(D_i⁻¹) */
     F->min_pivot = dinv > 0 ? 1.0 / sqrt(dinv) : 0.0;
     return 0;
@@ -742,6 +748,53 @@ static size_t argmax_abs(const double *x, size_t n)
     return j;
 }
 
+/* x = A⁻¹ e_j for row j = off_i + k of load i: the first sweep has one load's
+   term only, so the solve is the second sweep alone. */
+static void solve_unit(gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i, int k, double *x)
+{
+    int n = lay_rows(L, i);
+    double y[6] = {0, 0, 0, 0, 0, 0}, beta[6], pgi[6], t[6];
+    y[k] = 1.0;
+    gx_rows_sum(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], y, beta);
+    pmv(F, i, beta, pgi);
+    gx_psit(sys->loads[i].r0, pgi, t);
+    for (int c = 0; c < 6; c++) t[c] = -t[c];
+    carrier_solve(F, t);
+    for (size_t l = 0; l < sys->n; l++) {
+        int nl = lay_rows(L, l);
+        if (!nl) continue;
+        double pu[6], W[6];
+        gx_psi(sys->loads[l].r0, t, pu);
+        pmv(F, l, pu, W);
+        if (l == i)
+            for (int c = 0; c < 6; c++) W[c] += pgi[c];
+        gx_rows_dot(dual_rows(sys, L, l), L->ntr[l], nl, L->ax[l], W, x + L->off[l]);
+    }
+}
+
+/* ‖A⁻¹e_j‖₁, a lower bound of ‖A⁻¹‖₁, for the row j of the load with the
+   largest trace P_i (the bound's) where D_i⁻¹ has its largest diagonal: the
+   column that reaches the bound where the bound is tight (10⁶ loads: one
+   sweep, where Hager took three solves, six sweeps, to get there). */
+static double unit_probe(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x)
+{
+    size_t i = F->dinv_load;
+    int n = lay_rows(L, i), best = 0;
+    if (i >= sys->n || !n) return 0.0;
+    double dmax = -1.0;
+    for (int k = 0; k < n; k++) {
+        double y[6] = {0, 0, 0, 0, 0, 0}, g[6], Pg[6];
+        y[k] = 1.0;
+        gx_rows_sum(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], y, g);
+        pmv(F, i, g, Pg);
+        double d = 0;
+        for (int c = 0; c < 6; c++) d += g[c] * Pg[c];
+        if (d > dmax) { dmax = d; best = k; }
+    }
+    solve_unit(F, sys, L, i, best, x);
+    return norm1(x, L->n_rows);
+}
+
 /* ‖A⁻¹‖₁ by Hager's method (Higham's variant, A symmetric so A⁻ᵀ = A⁻¹):
    a lower bound, almost always exact, at a few O(L) solves. */
 static double inv_norm1_hager(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x,
@@ -786,9 +839,10 @@ double gx_condition_estimate(gx_factor *F, const gx_layout *L)
     return F->cond = F->anorm * F->dinv_bound;
 }
 
-/* Hager's estimate of ‖A⁻¹‖₁ (five to ten solves: more sweeps than the solve
-   itself) in place of the bound, where the bound is worse. The caller asks
-   only where the bound would raise a warning. */
+/* A sharper estimate of ‖A⁻¹‖₁ in place of the bound, where the bound is
+   worse: one unit column of A⁻¹ (one sweep), and where that does not reach the
+   bound, Hager's estimate (five to ten solves: more sweeps than the solve
+   itself). The caller asks only where the bound would raise a warning. */
 double gx_condition_sharpen(gx_factor *F, const struct gx_system *sys, const gx_layout *L)
 {
     if (F->kind == GX_SOLVER_DENSE || F->sharpened || L->n_rows == 0) return F->cond;
@@ -797,10 +851,14 @@ double gx_condition_sharpen(gx_factor *F, const struct gx_system *sys, const gx_
        loads: 96 MB) sharpens at every solve, and fresh pages cost 15 % there */
     double *tmp = GROW(F->hv, F->cap_hv, 2 * L->n_rows) ? NULL : F->hv;
     if (tmp) {
-        /* Hager only ever raises its estimate: where it reaches the bound it
-           cannot beat it, and stops (10⁶ loads: after its first solve) */
-        double hager = F->anorm * inv_norm1_hager(F, sys, L, tmp, tmp + L->n_rows, F->cond / F->anorm);
-        if (hager < F->cond) F->cond = hager;
+        /* Both estimates only bound ‖A⁻¹‖₁ from below: where one reaches the
+           bound it cannot beat it, and the bound stands; Hager stops there too */
+        double cap = F->cond / F->anorm, probe = unit_probe(F, sys, L, tmp);
+        if (probe < cap) {
+            double h = inv_norm1_hager(F, sys, L, tmp, tmp + L->n_rows, cap);
+            double est = F->anorm * (h > probe ? h : probe);
+            if (est < F->cond) F->cond = est;
+        }
     }
     return F->cond;
 }

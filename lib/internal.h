@@ -94,6 +94,7 @@ typedef struct gx_factor {
     double anorm, rcond, min_pivot, cond;
     int sharpened;              /* structured: cond is Hager's, not only the bound */
     double dinv_bound;          /* structured: max_i trace(D_i⁻¹) = max_i trace(P_i) */
+    size_t dinv_load;           /* structured: the load i of that maximum */
     size_t cap_P, cap_pb, cap_pg, cap_ball, cap_A;
     double *hv;                 /* Hager's two vectors (rows each), once a solve sharpened */
     size_t cap_hv;

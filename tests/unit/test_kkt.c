@@ -6,6 +6,8 @@
    scale; dense and structured to 1e-12 when the condition estimate is < 1e4. */
 #include "testlib.h"
 
+#include <lapacke.h>
+#undef I /* <complex.h>, from lapacke.h */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -251,6 +253,75 @@ static void test_dense_and_structured_solvers_agree(void **state)
            compared, worst);
 }
 
+/* ‖A‖₁‖A⁻¹‖₁ of the dense solver's A (options.include_matrix), A⁻¹ by LAPACK. */
+static double exact_condition(const gx_solution *sol)
+{
+    size_t n = sol->matrix_n;
+    double *A = malloc(n * n * sizeof *A);
+    assert_non_null(A);
+    memcpy(A, sol->matrix_A, n * n * sizeof *A);
+    double anorm = 0, inorm = 0;
+    for (size_t c = 0; c < n; c++) {
+        double s = 0;
+        for (size_t r = 0; r < n; r++) s += fabs(A[r * n + c]);
+        anorm = fmax(anorm, s);
+    }
+    assert_int_equal(LAPACKE_dpotrf(LAPACK_ROW_MAJOR, 'L', (lapack_int)n, A, (lapack_int)n), 0);
+    assert_int_equal(LAPACKE_dpotri(LAPACK_ROW_MAJOR, 'L', (lapack_int)n, A, (lapack_int)n), 0);
+    for (size_t c = 0; c < n; c++) {
+        double s = 0;
+        for (size_t r = 0; r < n; r++) s += fabs(r >= c ? A[r * n + c] : A[c * n + r]);
+        inorm = fmax(inorm, s);
+    }
+    free(A);
+    return anorm * inorm;
+}
+
+/* The structured solver's O(L) condition estimate is a bound; where the bound
+   would warn it is sharpened (a unit column of A⁻¹, then Hager's method, both
+   lower bounds of ‖A⁻¹‖₁, times a bound of ‖A‖₁). On light carriers, where the
+   bound warns, it must neither hide the ill-conditioning (not far below the
+   exact ‖A‖₁‖A⁻¹‖₁) nor cry wolf (not far above it). */
+static void test_structured_condition_estimate_is_near_the_exact_one(void **state)
+{
+    (void)state;
+    gx_solution *sd = gx_solution_new(), *ss = gx_solution_new();
+    double lo = INFINITY, hi = 0;
+    int sharpened = 0;
+    for (uint64_t seed = 1; seed <= 60; seed++) {
+        gx_system_def def;
+        tl_random_system(seed, 4 + (size_t)(seed % 29), NULL, &def);
+        /* a carrier a million times lighter: the coupling term dominates A */
+        def.carrier.mass *= 1e-6;
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++) def.carrier.inertia[a][b] *= 1e-6;
+        def.options.solver = GX_SOLVER_DENSE;
+        def.options.include_matrix = 1;
+        gx_system *sysd = tl_system_new_ok(&def);
+        def.options.solver = GX_SOLVER_STRUCTURED;
+        def.options.include_matrix = 0;
+        gx_system *syss = tl_system_new_ok(&def);
+        tl_solve_ok(sysd, sd);
+        tl_solve_ok(syss, ss);
+        double kappa = exact_condition(sd), est = ss->diagnostics.condition_estimate;
+        char label[96];
+        snprintf(label, sizeof label, "seed %llu: estimate %.3g, exact %.3g", (unsigned long long)seed, est, kappa);
+        if (!(est >= kappa / 10 && est <= kappa * 10)) fail_msg("%s: outside [exact/10, exact*10]", label);
+        lo = fmin(lo, est / kappa);
+        hi = fmax(hi, est / kappa);
+        sharpened += est > 1e8;
+        gx_system_free(sysd);
+        gx_system_free(syss);
+        tl_system_def_free(&def);
+    }
+    printf("[ KKT      ] structured condition estimate over 60 light-carrier systems (%d above 1e8): %.3g to %.3g "
+           "times the exact one\n",
+           sharpened, lo, hi);
+    assert_true(sharpened >= 30);
+    gx_solution_free(sd);
+    gx_solution_free(ss);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -258,6 +329,7 @@ int main(void)
         cmocka_unit_test(test_dense_solver_agrees_with_the_kkt_system),
         cmocka_unit_test(test_structured_solver_agrees_with_the_kkt_system),
         cmocka_unit_test(test_dense_and_structured_solvers_agree),
+        cmocka_unit_test(test_structured_condition_estimate_is_near_the_exact_one),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
