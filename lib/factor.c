@@ -847,19 +847,20 @@ double gx_condition_sharpen(gx_factor *F, const struct gx_system *sys, const gx_
 {
     if (F->kind == GX_SOLVER_DENSE || F->sharpened || L->n_rows == 0) return F->cond;
     F->sharpened = 1;
-    /* its two vectors are kept once needed: a system that sharpens once (10⁶
-       loads: 96 MB) sharpens at every solve, and fresh pages cost 15 % there */
-    double *tmp = GROW(F->hv, F->cap_hv, 2 * L->n_rows) ? NULL : F->hv;
-    if (tmp) {
-        /* Both estimates only bound ‖A⁻¹‖₁ from below: where one reaches the
-           bound it cannot beat it, and the bound stands; Hager stops there too */
-        double cap = F->cond / F->anorm, probe = unit_probe(F, sys, L, tmp);
-        if (probe < cap) {
-            double h = inv_norm1_hager(F, sys, L, tmp, tmp + L->n_rows, cap);
-            double est = F->anorm * (h > probe ? h : probe);
-            if (est < F->cond) F->cond = est;
-        }
+    /* its vectors are kept once needed (the column's one, Hager's two): a
+       system that sharpens once (10⁶ loads: 28 MB a vector) sharpens at every
+       solve, and fresh pages cost 15 % there. Both estimates bound ‖A⁻¹‖₁
+       from below: where one reaches the bound it cannot beat it, and the
+       bound stands; Hager stops there too. */
+    size_t n = L->n_rows;
+    if (GROW(F->hv, F->cap_hv, n)) return F->cond;
+    double cap = F->cond / F->anorm, best = unit_probe(F, sys, L, F->hv);
+    if (best >= cap) return F->cond;
+    if (!GROW(F->hv, F->cap_hv, 2 * n)) {
+        double h = inv_norm1_hager(F, sys, L, F->hv, F->hv + n, cap);
+        if (h > best) best = h;
     }
+    if (F->anorm * best < F->cond) F->cond = F->anorm * best;
     return F->cond;
 }
 
