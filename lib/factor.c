@@ -241,10 +241,8 @@ static void rigid_into(double *K, const double *c)
         }
 }
 
-/* The sums into K are kept for its lower triangle only (TRI): the carrier's
-   Cholesky reads no more. */
-
-/* K −= g gᵀ for g = Ψᵀv = (v_f, v_n + r0 × v_f), each row of V. */
+/* K −= g gᵀ for g = Ψᵀv = (v_f, v_n + r0 × v_f), each row of V. The sums into K
+   are kept for its lower triangle only (TRI): the carrier's Cholesky reads no more. */
 static inline void sub_free(double *K, const double (*V)[6], int k, const double *r)
 {
     for (int j = 0; j < k; j++) {
@@ -404,8 +402,8 @@ typedef struct factor_sums {
 } factor_sums;
 
 /* The second half: load i's share of K, of the bounds and of the right-hand side. */
-static GX_ALWAYS_INLINE void finish_load(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const pending *c,
-                        double *b, factor_sums *fs)
+static GX_ALWAYS_INLINE void finish_load(gx_factor *F, const struct gx_system *sys, const gx_layout *L,
+                                         const pending *c, double *b, factor_sums *fs)
 {
     size_t i = c->i;
     int n = c->n, ball = c->ball;
@@ -779,8 +777,9 @@ static void solve_unit(gx_factor *F, const struct gx_system *sys, const gx_layou
 static double unit_probe(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x)
 {
     size_t i = F->dinv_load;
+    if (i >= sys->n) return 0.0;
     int n = lay_rows(L, i), best = 0;
-    if (i >= sys->n || !n) return 0.0;
+    if (!n) return 0.0;
     double dmax = -1.0;
     for (int k = 0; k < n; k++) {
         double y[6] = {0, 0, 0, 0, 0, 0}, g[6], Pg[6];
