@@ -634,6 +634,18 @@ void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_
 
 /* The first sweep of a solve for any right-hand side y (rows): P_i β_i into
    F->pg, and the carrier's t. */
+/* Load i's part of the first sweep for its rows' y (n > 0): P_i β_i into pg,
+   and its term −Ψ_iᵀ P_i β_i into t. */
+static inline void forward_load(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i,
+                                int n, const double *y, double *pg, double *t)
+{
+    double beta[6], c[6];
+    gx_rows_sum(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], y, beta);
+    pmv(F, i, beta, pg);
+    gx_psit(sys->loads[i].r0, pg, c);
+    for (int k = 0; k < 6; k++) t[k] -= c[k];
+}
+
 static void forward_sweep(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *y, double *t)
 {
     gx_psum ts;
@@ -641,15 +653,24 @@ static void forward_sweep(gx_factor *F, const struct gx_system *sys, const gx_la
     for (size_t i = 0; i < sys->n; i++) {
         int n = lay_rows(L, i);
         if (!n) continue;
-        double beta[6], c[6], *pg = F->pg + 6 * i;
-        gx_rows_sum(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], y + L->off[i], beta);
-        pmv(F, i, beta, pg);
-        gx_psit(sys->loads[i].r0, pg, c);
-        for (int k = 0; k < 6; k++) ts.cur[k] -= c[k];
+        forward_load(F, sys, L, i, n, y + L->off[i], F->pg + 6 * i, ts.cur);
         gx_ps_next(&ts);
     }
     gx_ps_total(&ts, t);
     carrier_solve(F, t);
+}
+
+/* Load i's rows of the second sweep (n > 0): x_i = Ẽ_i (P_i Ψ_i u + pg),
+   pg its P_i β_i from the first (NULL: none). */
+static inline void back_load(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i, int n,
+                             const double *u, const double *pg, double *x)
+{
+    double pu[6], W[6];
+    gx_psi(sys->loads[i].r0, u, pu);
+    pmv(F, i, pu, W);
+    if (pg)
+        for (int k = 0; k < 6; k++) W[k] += pg[k];
+    gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], W, x + L->off[i]);
 }
 
 /* One step of refinement: x += A⁻¹ r, with R, M and q̈ of the new x from the
@@ -669,12 +690,7 @@ static void solve_structured(gx_factor *F, const struct gx_system *sys, const gx
     forward_sweep(F, sys, L, x, t);
     for (size_t i = 0; i < sys->n; i++) {
         int n = lay_rows(L, i);
-        if (!n) continue;
-        double pu[6], W[6];
-        gx_psi(sys->loads[i].r0, t, pu);
-        pmv(F, i, pu, W);
-        for (int k = 0; k < 6; k++) W[k] += F->pg[6 * i + k];
-        gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], W, x + L->off[i]);
+        if (n) back_load(F, sys, L, i, n, t, F->pg + 6 * i, x);
     }
 }
 
@@ -750,23 +766,13 @@ static size_t argmax_abs(const double *x, size_t n)
    term only, so the solve is the second sweep alone. */
 static void solve_unit(gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i, int k, double *x)
 {
-    int n = lay_rows(L, i);
-    double y[6] = {0, 0, 0, 0, 0, 0}, beta[6], pgi[6], t[6];
+    double y[6] = {0, 0, 0, 0, 0, 0}, pgi[6], t[6] = {0, 0, 0, 0, 0, 0};
     y[k] = 1.0;
-    gx_rows_sum(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], y, beta);
-    pmv(F, i, beta, pgi);
-    gx_psit(sys->loads[i].r0, pgi, t);
-    for (int c = 0; c < 6; c++) t[c] = -t[c];
+    forward_load(F, sys, L, i, lay_rows(L, i), y, pgi, t);
     carrier_solve(F, t);
     for (size_t l = 0; l < sys->n; l++) {
         int nl = lay_rows(L, l);
-        if (!nl) continue;
-        double pu[6], W[6];
-        gx_psi(sys->loads[l].r0, t, pu);
-        pmv(F, l, pu, W);
-        if (l == i)
-            for (int c = 0; c < 6; c++) W[c] += pgi[c];
-        gx_rows_dot(dual_rows(sys, L, l), L->ntr[l], nl, L->ax[l], W, x + L->off[l]);
+        if (nl) back_load(F, sys, L, l, nl, t, l == i ? pgi : NULL, x);
     }
 }
 
