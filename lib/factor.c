@@ -521,8 +521,9 @@ static inline const double (*dual_rows(const struct gx_system *sys, const gx_lay
 static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx_layout *L,
                                         const double *Pf, const double *Qf, const double *base, const double *N,
                                         const double *ph, const double *u, int add, double *x, double *q,
-                                        double *xs, double *dz)
+                                        double *xs, double *dz, double *dd)
 {
+    double d2 = 0;
     double f0[6], z0f[6] = {0, 0, 0, 0, 0, 0}, z = 0;
     gx_psum fs;
     gx_ps_init(&fs, 6);
@@ -541,7 +542,10 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
             }
             if (add) {
                 gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], W, dx);
-                for (int k = 0; k < n; k++) xi[k] += dx[k];
+                for (int k = 0; k < n; k++) {
+                    xi[k] += dx[k];
+                    d2 += dx[k] * dx[k];
+                }
             } else {
                 gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], W, xi);
             }
@@ -554,6 +558,7 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
         gx_ps_next(&fs);
     }
     if (dz) *dz = z + gx_carrier_delta_z(sys, z0f);
+    if (dd) *dd = d2;
     if (!q) return;
     gx_ps_total(&fs, f0);
     gx_carrier_acc(sys, f0, q);
@@ -563,7 +568,7 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
 void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
                         const double *Qf, double *x, double *q, double *xs, double *dz)
 {
-    back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz);
+    back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz, NULL);
 }
 
 /* The solve at friction, from the ideal right-hand side the factor pass
@@ -628,8 +633,8 @@ void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_
     gx_ps_total(&us, u);
     for (int k = 0; k < 6; k++) u[k] += F->u0[k];
     /* an iteration's sweep (no q̈) compiled apart from the round's last */
-    if (q) back_sweep(F, sys, L, Pf, Qf, F->pb, N, ph, u, 0, x, q, xs, dz);
-    else back_sweep(F, sys, L, NULL, NULL, F->pb, N, ph, u, 0, x, NULL, xs, dz);
+    if (q) back_sweep(F, sys, L, Pf, Qf, F->pb, N, ph, u, 0, x, q, xs, dz, NULL);
+    else back_sweep(F, sys, L, NULL, NULL, F->pb, N, ph, u, 0, x, NULL, xs, dz, NULL);
 }
 
 /* The first sweep of a solve for any right-hand side y (rows): P_i β_i into
@@ -674,13 +679,13 @@ static inline void back_load(const gx_factor *F, const struct gx_system *sys, co
 }
 
 /* One step of refinement: x += A⁻¹ r, with R, M and q̈ of the new x from the
-   same sweep (three sweeps with the residual's, not four). */
+   same sweep (three sweeps with the residual's, not four); *dd = ‖A⁻¹ r‖². */
 void gx_structured_refine(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                          const double *Qf, const double *r, double *x, double *q, double *xs)
+                          const double *Qf, const double *r, double *x, double *q, double *xs, double *dd)
 {
     double u[6];
     forward_sweep(F, sys, L, r, u);
-    back_sweep(F, sys, L, Pf, Qf, F->pg, NULL, NULL, u, 1, x, q, xs, NULL);
+    back_sweep(F, sys, L, Pf, Qf, F->pg, NULL, NULL, u, 1, x, q, xs, NULL, dd);
 }
 
 /* x ← A⁻¹ x for any right-hand side in x (Hager's condition estimate). */

@@ -208,7 +208,7 @@ void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_
                             const double *ph, const double *uh, const double *Pf, const double *Qf, double *x,
                             double *q, double *xs, double *dz);
 void gx_structured_refine(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                          const double *Qf, const double *r, double *x, double *q, double *xs);
+                          const double *Qf, const double *r, double *x, double *q, double *xs, double *dd);
 double gx_condition_estimate(gx_factor *F, const gx_layout *L);
 double gx_condition_sharpen(gx_factor *F, const struct gx_system *sys, const gx_layout *L);
 void gx_factor_free(gx_factor *F);

@@ -4,6 +4,7 @@
 #include "internal.h"
 #include "pole.h"
 
+#include <float.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -153,18 +154,28 @@ void gx_refine(const struct gx_system *sys, struct gx_work *w)
        (Woodbury) route is not backward stable, and at estimates of only 1e3–1e5
        its residual can be 1e3 times rounding. Refine while the residual exceeds
        1e-14 ‖b‖ and the last step gained a factor of 10: below that the
-       residual is at the noise of its own evaluation (10⁶ loads: ~1e-14). */
-    double prev = INFINITY;
+       residual is at the noise of its own evaluation (10⁶ loads: ~1e-14).
+       Nor after a step whose correction was within 4ε‖x‖: having gained 10×,
+       it left an error of a tenth of that, under x's own rounding, and a
+       further step only moves x by an ulp or two at random (measured at
+       65,536 and 10⁶ loads: steps after the first change x by 0.9ε‖x‖ and
+       leave the residual where it was, or raise it). */
+    double prev = INFINITY, dd = INFINITY;
     for (int step = 0; step < 3; step++) {
         double rn = w->res.rr;
         if (rn <= 1e-28 * w->res.bb) break;
         if (!(rn < prev * 1e-2) || rn == 0) break;
+        if (dd <= 16 * DBL_EPSILON * DBL_EPSILON * w->res.xx) break;
         prev = rn;
         if (F->kind == GX_SOLVER_STRUCTURED) {
-            gx_structured_refine(F, sys, L, Pf, Qf, w->r, w->x, w->q, w->xs);
+            gx_structured_refine(F, sys, L, Pf, Qf, w->r, w->x, w->q, w->xs, &dd);
         } else {
             gx_factor_solve(F, sys, L, w->r);
-            for (size_t r = 0; r < n; r++) w->x[r] += w->r[r];
+            dd = 0;
+            for (size_t r = 0; r < n; r++) {
+                w->x[r] += w->r[r];
+                dd += w->r[r] * w->r[r];
+            }
             gx_apply(sys, L, w->x, Pf, Qf, w->q, w->xs);
         }
         gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
