@@ -513,6 +513,76 @@ static inline const double (*dual_rows(const struct gx_system *sys, const gx_lay
 }
 
 
+/* Load i's part of the first sweep for its rows' y (n > 0): P_i β_i into pg,
+   and its term −Ψ_iᵀ P_i β_i into t. */
+static inline void forward_load(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i,
+                                int n, const double *y, double *pg, double *t)
+{
+    double beta[6], c[6];
+    gx_rows_sum(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], y, beta);
+    pmv(F, i, beta, pg);
+    gx_psit(sys->loads[i].r0, pg, c);
+    for (int k = 0; k < 6; k++) t[k] -= c[k];
+}
+
+/* Load i's rows xi of the second sweep (n > 0): x_i = Ẽ_i (P_i Ψ_i u + pg),
+   pg its P_i β_i from the first (NULL: none). */
+static inline void back_load(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i, int n,
+                             const double *u, const double *pg, double *xi)
+{
+    double pu[6], W[6];
+    gx_psi(sys->loads[i].r0, u, pu);
+    pmv(F, i, pu, W);
+    if (pg)
+        for (int k = 0; k < 6; k++) W[k] += pg[k];
+    gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], W, xi);
+}
+
+/* The condition estimate's unit column A⁻¹e_j (unit_probe): its load i, the
+   first sweep's term of that load (pg) and the carrier's t. */
+typedef struct probe_col {
+    size_t i;
+    double pg[6], t[6];
+} probe_col;
+
+/* The column j of the load with the largest trace P_i (the bound's), at the
+   row where D_i⁻¹ has its largest diagonal: it reaches the bound where the
+   bound is tight. Returns 0 if there is none. */
+static int probe_setup(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, probe_col *pc)
+{
+    size_t i = F->dinv_load;
+    if (i >= sys->n) return 0;
+    int n = lay_rows(L, i), best = 0;
+    if (!n) return 0;
+    double dmax = -1.0;
+    for (int k = 0; k < n; k++) {
+        double y[6] = {0, 0, 0, 0, 0, 0}, g[6], Pg[6];
+        y[k] = 1.0;
+        gx_rows_sum(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], y, g);
+        pmv(F, i, g, Pg);
+        double d = 0;
+        for (int c = 0; c < 6; c++) d += g[c] * Pg[c];
+        if (d > dmax) { dmax = d; best = k; }
+    }
+    double y[6] = {0, 0, 0, 0, 0, 0};
+    y[best] = 1.0;
+    pc->i = i;
+    for (int k = 0; k < 6; k++) pc->t[k] = 0.0;
+    forward_load(F, sys, L, i, n, y, pc->pg, pc->t);
+    carrier_solve(F, pc->t);
+    return 1;
+}
+
+/* Load i's part of ‖A⁻¹e_j‖₁, summed in the order of norm1 over the whole column */
+static inline double probe_load(const gx_factor *F, const struct gx_system *sys, const gx_layout *L,
+                                const probe_col *pc, size_t i, int n, double s)
+{
+    double xp[6];
+    back_load(F, sys, L, i, n, pc->t, i == pc->i ? pc->pg : NULL, xp);
+    for (int k = 0; k < n; k++) s += fabs(xp[k]);
+    return s;
+}
+
 /* x_i = Ẽ_i (base_i + P_i Ψ_i u − N_i p̂_i) (add: x_i += that; N_i p̂_i only on
    loads with friction, when N is given), and what follows from x in the same sweep:
    every joint's R, M (xs), the accelerations q̈ unless q is NULL (a friction
@@ -521,9 +591,9 @@ static inline const double (*dual_rows(const struct gx_system *sys, const gx_lay
 static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx_layout *L,
                                         const double *Pf, const double *Qf, const double *base, const double *N,
                                         const double *ph, const double *u, int add, double *x, double *q,
-                                        double *xs, double *dz, double *dd)
+                                        double *xs, double *dz, double *dd, const probe_col *pc, double *pn)
 {
-    double d2 = 0;
+    double d2 = 0, p1 = 0;
     double f0[6], z0f[6] = {0, 0, 0, 0, 0, 0}, z = 0;
     gx_psum fs;
     gx_ps_init(&fs, 6);
@@ -549,6 +619,7 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
             } else {
                 gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], W, xi);
             }
+            if (pc) p1 = probe_load(F, sys, L, pc, i, n, p1);
         }
         gx_wrench(sys, L, i, x, W, xs + 6 * i);
         if (dz) z += gx_load_delta_z(ld, W, z0f);
@@ -559,16 +630,26 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
     }
     if (dz) *dz = z + gx_carrier_delta_z(sys, z0f);
     if (dd) *dd = d2;
+    if (pn) *pn = p1;
     if (!q) return;
     gx_ps_total(&fs, f0);
     gx_carrier_acc(sys, f0, q);
 }
 
-/* The back pass of the solution without friction (min ΔZ too with dz). */
+/* The back pass of the solution without friction (min ΔZ too with dz). With
+   probe, the condition estimate's unit column is found in the same sweep, its
+   norm kept for gx_condition_sharpen: the caller asks where the bound alone
+   will warn, whatever the backward error (10⁶ loads: one sweep of eight). */
 void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                        const double *Qf, double *x, double *q, double *xs, double *dz)
+                        const double *Qf, double *x, double *q, double *xs, double *dz, int probe)
 {
-    back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz, NULL);
+    probe_col pc;
+    if (probe && probe_setup(F, sys, L, &pc)) {
+        back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz, NULL, &pc, &F->probe);
+        F->have_probe = 1;
+    } else {
+        back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz, NULL, NULL, NULL);
+    }
 }
 
 /* The solve at friction, from the ideal right-hand side the factor pass
@@ -633,24 +714,12 @@ void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_
     gx_ps_total(&us, u);
     for (int k = 0; k < 6; k++) u[k] += F->u0[k];
     /* an iteration's sweep (no q̈) compiled apart from the round's last */
-    if (q) back_sweep(F, sys, L, Pf, Qf, F->pb, N, ph, u, 0, x, q, xs, dz, NULL);
-    else back_sweep(F, sys, L, NULL, NULL, F->pb, N, ph, u, 0, x, NULL, xs, dz, NULL);
+    if (q) back_sweep(F, sys, L, Pf, Qf, F->pb, N, ph, u, 0, x, q, xs, dz, NULL, NULL, NULL);
+    else back_sweep(F, sys, L, NULL, NULL, F->pb, N, ph, u, 0, x, NULL, xs, dz, NULL, NULL, NULL);
 }
 
 /* The first sweep of a solve for any right-hand side y (rows): P_i β_i into
    F->pg, and the carrier's t. */
-/* Load i's part of the first sweep for its rows' y (n > 0): P_i β_i into pg,
-   and its term −Ψ_iᵀ P_i β_i into t. */
-static inline void forward_load(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i,
-                                int n, const double *y, double *pg, double *t)
-{
-    double beta[6], c[6];
-    gx_rows_sum(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], y, beta);
-    pmv(F, i, beta, pg);
-    gx_psit(sys->loads[i].r0, pg, c);
-    for (int k = 0; k < 6; k++) t[k] -= c[k];
-}
-
 static void forward_sweep(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *y, double *t)
 {
     gx_psum ts;
@@ -665,18 +734,6 @@ static void forward_sweep(gx_factor *F, const struct gx_system *sys, const gx_la
     carrier_solve(F, t);
 }
 
-/* Load i's rows of the second sweep (n > 0): x_i = Ẽ_i (P_i Ψ_i u + pg),
-   pg its P_i β_i from the first (NULL: none). */
-static inline void back_load(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i, int n,
-                             const double *u, const double *pg, double *x)
-{
-    double pu[6], W[6];
-    gx_psi(sys->loads[i].r0, u, pu);
-    pmv(F, i, pu, W);
-    if (pg)
-        for (int k = 0; k < 6; k++) W[k] += pg[k];
-    gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], W, x + L->off[i]);
-}
 
 /* One step of refinement: x += A⁻¹ r, with R, M and q̈ of the new x from the
    same sweep (three sweeps with the residual's, not four); *dd = ‖A⁻¹ r‖². */
@@ -685,7 +742,7 @@ void gx_structured_refine(gx_factor *F, const struct gx_system *sys, const gx_la
 {
     double u[6];
     forward_sweep(F, sys, L, r, u);
-    back_sweep(F, sys, L, Pf, Qf, F->pg, NULL, NULL, u, 1, x, q, xs, NULL, dd);
+    back_sweep(F, sys, L, Pf, Qf, F->pg, NULL, NULL, u, 1, x, q, xs, NULL, dd, NULL, NULL);
 }
 
 /* x ← A⁻¹ x for any right-hand side in x (Hager's condition estimate). */
@@ -695,7 +752,7 @@ static void solve_structured(gx_factor *F, const struct gx_system *sys, const gx
     forward_sweep(F, sys, L, x, t);
     for (size_t i = 0; i < sys->n; i++) {
         int n = lay_rows(L, i);
-        if (n) back_load(F, sys, L, i, n, t, F->pg + 6 * i, x);
+        if (n) back_load(F, sys, L, i, n, t, F->pg + 6 * i, x + L->off[i]);
     }
 }
 
@@ -767,42 +824,21 @@ static size_t argmax_abs(const double *x, size_t n)
     return j;
 }
 
-/* x = A⁻¹ e_j for row j = off_i + k of load i: the first sweep has one load's
-   term only, so the solve is the second sweep alone. */
-static void solve_unit(gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i, int k, double *x)
+/* ‖A⁻¹e_j‖₁, a lower bound of ‖A⁻¹‖₁, for probe_setup's column j: the first
+   sweep has one load's term only, so the solve is the second sweep alone
+   (10⁶ loads: one sweep, where Hager took three solves, six sweeps, to reach
+   the bound). gx_structured_back finds the same number, summed in the same
+   order, where it knows in time that it will be asked for. */
+static double unit_probe(const gx_factor *F, const struct gx_system *sys, const gx_layout *L)
 {
-    double y[6] = {0, 0, 0, 0, 0, 0}, pgi[6], t[6] = {0, 0, 0, 0, 0, 0};
-    y[k] = 1.0;
-    forward_load(F, sys, L, i, lay_rows(L, i), y, pgi, t);
-    carrier_solve(F, t);
+    probe_col pc;
+    if (!probe_setup(F, sys, L, &pc)) return 0.0;
+    double s = 0;
     for (size_t l = 0; l < sys->n; l++) {
         int nl = lay_rows(L, l);
-        if (nl) back_load(F, sys, L, l, nl, t, l == i ? pgi : NULL, x);
+        if (nl) s = probe_load(F, sys, L, &pc, l, nl, s);
     }
-}
-
-/* ‖A⁻¹e_j‖₁, a lower bound of ‖A⁻¹‖₁, for the row j of the load with the
-   largest trace P_i (the bound's) where D_i⁻¹ has its largest diagonal: the
-   column that reaches the bound where the bound is tight (10⁶ loads: one
-   sweep, where Hager took three solves, six sweeps, to get there). */
-static double unit_probe(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x)
-{
-    size_t i = F->dinv_load;
-    if (i >= sys->n) return 0.0;
-    int n = lay_rows(L, i), best = 0;
-    if (!n) return 0.0;
-    double dmax = -1.0;
-    for (int k = 0; k < n; k++) {
-        double y[6] = {0, 0, 0, 0, 0, 0}, g[6], Pg[6];
-        y[k] = 1.0;
-        gx_rows_sum(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], y, g);
-        pmv(F, i, g, Pg);
-        double d = 0;
-        for (int c = 0; c < 6; c++) d += g[c] * Pg[c];
-        if (d > dmax) { dmax = d; best = k; }
-    }
-    solve_unit(F, sys, L, i, best, x);
-    return norm1(x, L->n_rows);
+    return s;
 }
 
 /* ‖A⁻¹‖₁ by Hager's method (Higham's variant, A symmetric so A⁻ᵀ = A⁻¹):
@@ -839,7 +875,7 @@ static double inv_norm1_hager(gx_factor *F, const struct gx_system *sys, const g
 
 double gx_condition_estimate(gx_factor *F, const gx_layout *L)
 {
-    F->sharpened = 0;
+    F->sharpened = F->have_probe = 0;
     if (L->n_rows == 0) return F->cond = 1.0;
     if (F->kind == GX_SOLVER_DENSE) return F->cond;
     /* A ⪰ D (the carrier's term is positive semidefinite), so ‖A⁻¹‖₂ ≤ max trace(D_i⁻¹):
@@ -850,21 +886,20 @@ double gx_condition_estimate(gx_factor *F, const gx_layout *L)
 }
 
 /* A sharper estimate of ‖A⁻¹‖₁ in place of the bound, where the bound is
-   worse: one unit column of A⁻¹ (one sweep), and where that does not reach the
-   bound, Hager's estimate (five to ten solves: more sweeps than the solve
+   worse: one unit column of A⁻¹ (one sweep, or none where the back pass found
+   it), and where that does not reach the bound, Hager's estimate (five to ten solves: more sweeps than the solve
    itself). The caller asks only where the bound would raise a warning. */
 double gx_condition_sharpen(gx_factor *F, const struct gx_system *sys, const gx_layout *L)
 {
     if (F->kind == GX_SOLVER_DENSE || F->sharpened || L->n_rows == 0) return F->cond;
     F->sharpened = 1;
-    /* its vectors are kept once needed (the column's one, Hager's two): a
-       system that sharpens once (10⁶ loads: 28 MB a vector) sharpens at every
-       solve, and fresh pages cost 15 % there. Both estimates bound ‖A⁻¹‖₁
-       from below: where one reaches the bound it cannot beat it, and the
-       bound stands; Hager stops there too. */
+    /* Hager's vectors are kept once needed: a system that sharpens once (10⁶
+       loads: 28 MB a vector) sharpens at every solve, and fresh pages cost
+       15 % there; the column needs none, only its norm. Both estimates bound
+       ‖A⁻¹‖₁ from below: where one reaches the bound it cannot beat it, and
+       the bound stands; Hager stops there too. */
     size_t n = L->n_rows;
-    if (GROW(F->hv, F->cap_hv, n)) return F->cond;
-    double cap = F->cond / F->anorm, best = unit_probe(F, sys, L, F->hv);
+    double cap = F->cond / F->anorm, best = F->have_probe ? F->probe : unit_probe(F, sys, L);
     if (best >= cap) return F->cond;
     if (!GROW(F->hv, F->cap_hv, 2 * n)) {
         double h = inv_norm1_hager(F, sys, L, F->hv, F->hv + n, cap);

@@ -4,6 +4,7 @@
 #define GX_INTERNAL_H
 
 #include "gaussrx.h"
+#include <float.h>
 #include <stdarg.h>
 
 /* For a kernel whose callers pass constants that should specialise it. */
@@ -93,6 +94,8 @@ typedef struct gx_factor {
     size_t cap_hbuf;
     double anorm, rcond, min_pivot, cond;
     int sharpened;              /* structured: cond is Hager's, not only the bound */
+    int have_probe;             /* structured: probe holds ‖A⁻¹e_j‖₁ of this factor (unit_probe) */
+    double probe;
     double dinv_bound;          /* structured: max_i trace(D_i⁻¹) = max_i trace(P_i) */
     size_t dinv_load;           /* structured: the load i of that maximum */
     size_t cap_P, cap_pb, cap_pg, cap_ball, cap_A;
@@ -195,12 +198,23 @@ void gx_form_dense(const struct gx_system *sys, const gx_layout *L, double *A, d
 void gx_load_rows(const struct gx_system *sys, const gx_layout *L, size_t i, double (*g)[6], double (*h)[6]);
 double gx_wdot(double inv_m, const double *invI, const double *u, const double *v);
 
+/* The condition estimate's warnings (report.c): above GX_COND_WARN, or where
+   the estimated relative error of the answer, estimate × backward error (at
+   least ε), exceeds GX_FWD_WARN: below the 1e12 of the contract, double
+   precision can still lose more digits than analysts expect. */
+#define GX_COND_WARN 1e12
+#define GX_FWD_WARN 1e-7
+static inline int gx_would_warn(double cond, double berr)
+{
+    return cond > GX_COND_WARN || cond * (berr > DBL_EPSILON ? berr : DBL_EPSILON) > GX_FWD_WARN;
+}
+
 /* factor.c */
 int gx_factor_build(gx_factor *F, const struct gx_system *sys, gx_layout *L, gx_solver_kind kind, double *b,
                     gx_error *err);
 void gx_factor_solve(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x);
 void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                        const double *Qf, double *x, double *q, double *xs, double *dz);
+                        const double *Qf, double *x, double *q, double *xs, double *dz, int probe);
 void gx_structured_unit_response(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i,
                                  const double *g, double *ph, double *uh);
 void gx_structured_unit_solve(const gx_factor *F, const struct gx_system *sys, double *uh);

@@ -10,11 +10,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define COND_WARN 1e12
-/* Also warn when the estimated relative error of the answer, condition
-   estimate × backward error (at least ε), exceeds this: below the 1e12 of the
-   contract, double precision can still lose more digits than analysts expect. */
-#define FWD_WARN 1e-7
 #define DENSE_MAX_ROWS 8192         /* 512 MiB of A: beyond, dense is refused */
 #define MATRIX_MAX_ROWS 2048        /* include_matrix returns A in full */
 
@@ -242,12 +237,6 @@ double gx_energy_s(const struct gx_system *sys, const double *q)
     return S;
 }
 
-/* Would config_warnings warn of this condition estimate? */
-static int would_warn(double cond, double berr)
-{
-    return cond > COND_WARN || cond * fmax(berr, DBL_EPSILON) > FWD_WARN;
-}
-
 /* ½ bᵀx, ½ xᵀAx, ‖Ax − b‖/‖b‖, the backward error and max |J q̈ + c| of the
    state in w, from the sums of its last residual pass (Ax − b = J q̈ + c,
    since q̈ = a + 𝓜⁻¹Jᵀx). */
@@ -263,7 +252,7 @@ static void fill_diagnostics(const struct gx_system *sys, struct gx_work *w, gx_
     d->backward_error = den > 0 ? sqrt(res) / den : sqrt(res);
     /* the structured solver's estimate is a bound, sharpened (at the cost of
        several solves) only where the bound alone would warn */
-    if (would_warn(w->cond, d->backward_error)) w->cond = gx_condition_sharpen(&w->fac, sys, &w->lay);
+    if (gx_would_warn(w->cond, d->backward_error)) w->cond = gx_condition_sharpen(&w->fac, sys, &w->lay);
     d->constraint_violation = viol;
     d->condition_estimate = w->cond;
     d->smallest_pivot = n ? w->fac.min_pivot : 0.0;
@@ -299,10 +288,10 @@ static void config_warnings(gx_solution *s, const gx_config_result *cr, double c
         warn(s, "friction_indeterminate", "/options/friction",
              "%splain iteration diverges here but the accelerated method converged: another consistent "
              "solution may exist (Painleve regime)", when);
-    if (cond > COND_WARN)
+    if (cond > GX_COND_WARN)
         warn(s, "ill_conditioned", "", "%scondition estimate %.3g exceeds 1e12: expect fewer correct digits",
              when, cond);
-    else if (cond * fmax(berr, DBL_EPSILON) > FWD_WARN)
+    else if (cond * fmax(berr, DBL_EPSILON) > GX_FWD_WARN)
         warn(s, "ill_conditioned", "",
              "%scondition estimate %.3g times backward error %.3g: the reactions may have only about %.0f correct "
              "digits", when, cond, fmax(berr, DBL_EPSILON), fmax(0.0, -log10(cond * fmax(berr, DBL_EPSILON))));

@@ -120,7 +120,8 @@ int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w, int che
         } else {
             /* a friction round's history starts from this solution */
             int z = w->record && sys->any_friction;
-            gx_structured_back(F, sys, L, NULL, NULL, w->x, w->q, w->xs, z ? &w->dz : NULL);
+            int probe = !F->sharpened && !F->have_probe && gx_would_warn(w->cond, 0.0);
+            gx_structured_back(F, sys, L, NULL, NULL, w->x, w->q, w->xs, z ? &w->dz : NULL, probe);
             w->dz_valid = z;
         }
     } else {

@@ -1,0 +1,149 @@
+/* The work the structured solve leaves out or folds into another sweep, and
+   that it loses nothing by it. White-box: the solution's own state
+   (internal.h) after gx_solve.
+   - Iterative refinement (lib/solve.c, gx_refine) stops once a step's
+     correction is within 4ε‖x‖ or it gains less than 10×: forced on from
+     there, it must not beat the reported residual by 10, unless that is below
+     the 1e-14 ‖b‖ the library aims at. The systems are those where a step is
+     taken: random loads under the light carrier tl_random_system draws (the
+     dense Cholesky is backward stable: its steps gain little either way).
+     Skipping refinement fails this test at 2,048 loads (8.0e-11 against
+     3.6e-12 after a step).
+   - Where the condition bound alone will warn, the back pass also finds the
+     unit column of A⁻¹ that sharpens it (lib/factor.c, gx_structured_back):
+     its norm must be that of a column of A⁻¹ solved apart, and the estimate
+     the one it implies. */
+#include "testlib.h"
+#include "internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define FORCED_STEPS 3
+
+/* The residual ‖b − Ax‖/‖b‖ of the work's current x. */
+static double relative_residual(const struct gx_work *w)
+{
+    return w->res.bb > 0 ? sqrt(w->res.rr / w->res.bb) : sqrt(w->res.rr);
+}
+
+static void refine_leaves_nothing(uint64_t seed, size_t n_loads)
+{
+    gx_system_def def;
+    tl_random_system(seed, n_loads, NULL, &def);
+    def.options.solver = GX_SOLVER_STRUCTURED;
+    gx_system *sys = tl_system_new_ok(&def);
+    gx_solution *sol = gx_solution_new();
+    tl_solve_ok(sys, sol);
+    struct gx_work *w = sol->work_;
+    assert_int_equal(w->fac.kind, GX_SOLVER_STRUCTURED);
+    double reported = sol->diagnostics.residual;
+    assert_true(fabs(relative_residual(w) - reported) <= 1e-12 * reported);
+
+    gx_layout *L = &w->lay;
+    double best = reported, trail[FORCED_STEPS];
+    for (int k = 0; k < FORCED_STEPS; k++) {
+        double dd;
+        gx_structured_refine(&w->fac, sys, L, NULL, NULL, w->r, w->x, w->q, w->xs, &dd);
+        gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
+        trail[k] = relative_residual(w);
+        best = fmin(best, trail[k]);
+    }
+    print_message("[ REFINE   ] seed %llu, L = %zu: %d step(s), residual %.3g; %d more: %.3g %.3g %.3g\n",
+                  (unsigned long long)seed, n_loads, sol->diagnostics.refinement_steps,
+                  reported, FORCED_STEPS, trail[0], trail[1], trail[2]);
+    if (reported > 1e-14 && best < 0.1 * reported)
+        fail_msg("seed %llu, L = %zu: refinement stopped at residual %.3g, yet %d more steps reach %.3g",
+                 (unsigned long long)seed, n_loads, reported, FORCED_STEPS, best);
+    gx_solution_free(sol);
+    gx_system_free(sys);
+    tl_system_def_free(&def);
+}
+
+/* Sizes at which the structured solve refines. Before the rule on a step's
+   correction (4ε‖x‖), nine of these ten systems took two steps; now eight take
+   one, and the forced steps find the same noise either way (1e-11–1e-10 here,
+   the carrier being light). */
+static void test_refinement_leaves_no_step_that_gains(void **state)
+{
+    (void)state;
+    static const size_t sizes[] = {2048, 4096, 16384, 65536, 100000};
+    for (size_t k = 0; k < sizeof sizes / sizeof *sizes; k++)
+        for (uint64_t seed = 1; seed <= 2; seed++) refine_leaves_nothing(7100 + seed, sizes[k]);
+}
+
+/* ‖A⁻¹e_j‖₁ of row j, by the two-sweep solve of gx_factor_solve */
+static double column_norm(gx_factor *F, const gx_system *sys, const gx_layout *L, size_t j, double *x)
+{
+    memset(x, 0, L->n_rows * sizeof *x);
+    x[j] = 1.0;
+    gx_factor_solve(F, sys, L, x);
+    double s = 0;
+    for (size_t k = 0; k < L->n_rows; k++) s += fabs(x[k]);
+    return s;
+}
+
+static void test_the_back_pass_finds_the_condition_column(void **state)
+{
+    (void)state;
+    int probed = 0;
+    for (uint64_t seed = 1; seed <= 12; seed++) {
+        gx_system_def def;
+        tl_random_system(7300 + seed, 50 * seed, NULL, &def);
+        def.options.solver = GX_SOLVER_STRUCTURED;
+        if (seed % 2) {
+            /* a carrier a million times lighter: the coupling term dominates A */
+            def.carrier.mass *= 1e-6;
+            for (int a = 0; a < 3; a++)
+                for (int b = 0; b < 3; b++) def.carrier.inertia[a][b] *= 1e-6;
+        }
+        gx_system *sys = tl_system_new_ok(&def);
+        gx_solution *sol = gx_solution_new();
+        tl_solve_ok(sys, sol);
+        struct gx_work *w = sol->work_;
+        gx_factor *F = &w->fac;
+        gx_layout *L = &w->lay;
+        double bound = F->anorm * F->dinv_bound;
+        /* the back pass probes exactly where the bound alone warns */
+        assert_int_equal(F->have_probe, gx_would_warn(bound, 0.0));
+        if (F->have_probe) {
+            probed++;
+            size_t i = F->dinv_load, o = L->off[i];
+            int n = lay_rows(L, i);
+            double *x = malloc(L->n_rows * sizeof *x), best = 0, near = INFINITY;
+            assert_non_null(x);
+            for (int k = 0; k < n; k++) {
+                double c = column_norm(F, sys, L, o + (size_t)k, x);
+                best = fmax(best, c);
+                near = fmin(near, fabs(c - F->probe) / c);
+            }
+            print_message("[ PROBE    ] seed %llu, L = %zu: bound %.3g, column %.6g (%.2g from a column solved "
+                          "apart), estimate %.3g\n",
+                          (unsigned long long)seed, def.n_loads, bound, F->probe, near,
+                          sol->diagnostics.condition_estimate);
+            if (near > 1e-12) fail_msg("seed %llu: the back pass's column %.17g is no column of load %zu's rows",
+                                       (unsigned long long)seed, F->probe, i);
+            /* a lower bound of ‖A⁻¹‖₁ like every column: the estimate is at least
+               that or the bound, whichever is smaller */
+            assert_true(sol->diagnostics.condition_estimate >= fmin(bound, F->anorm * F->probe) * (1 - 1e-12));
+            assert_true(sol->diagnostics.condition_estimate <= bound * (1 + 1e-12));
+            free(x);
+        }
+        gx_solution_free(sol);
+        gx_system_free(sys);
+        tl_system_def_free(&def);
+    }
+    print_message("[ PROBE    ] %d of 12 systems probed in the back pass\n", probed);
+    assert_true(probed >= 6);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_refinement_leaves_no_step_that_gains),
+        cmocka_unit_test(test_the_back_pass_finds_the_condition_column),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
