@@ -57,6 +57,9 @@ struct gx_system {
     size_t n_released;
     int any_friction;
     int any_dual;               /* some load has ld->dual */
+    size_t base_rows;           /* every joint's held directions */
+    size_t max_rows;            /* rows a configuration can have: those, and the free
+                                   directions of each friction channel that may stick */
 };
 
 /* The rows of J for one configuration: per load, its held rows in the order

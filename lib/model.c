@@ -358,6 +358,9 @@ gx_system *gx_system_new(const gx_system_def *def, gx_error *err)
         build_load(sys, &sys->loads[i], &def->loads[i], def->gravity);
         sys->any_friction |= sys->loads[i].has_friction;
         sys->any_dual |= sys->loads[i].dual;
+        const gx_load *ld = &sys->loads[i];
+        sys->base_rows += (size_t)(ld->nv + ld->nw);
+        sys->max_rows += (size_t)(ld->nv + ld->nw) + (ld->has_friction ? (size_t)(ld->nfv + ld->nfw) : 0);
     }
     sys->opt = def->options;
     sys->opt.release = NULL;

@@ -360,13 +360,6 @@ static int separation(const struct gx_system *sys, gx_solution *s, gx_error *err
     return 0;
 }
 
-static size_t base_rows(const struct gx_system *sys)
-{
-    size_t r = 0;
-    for (size_t i = 0; i < sys->n; i++) r += (size_t)(sys->loads[i].nv + sys->loads[i].nw);
-    return r;
-}
-
 /* Every number the solution reports must be finite (response-format.md). */
 static int all_finite(const gx_solution *s, double acc)
 {
@@ -388,7 +381,7 @@ gx_code gx_solve(const gx_system *sys, gx_solution *s, gx_error *err)
     s->matrix_n = 0;
     free(s->matrix_A); free(s->matrix_b);
     s->matrix_A = s->matrix_b = NULL;
-    size_t rows = base_rows(sys);
+    size_t rows = sys->base_rows;
     w->solver = pick_solver(sys);
     w->refinement_steps = 0;
     if (w->solver == GX_SOLVER_DENSE && 6 * sys->n > DENSE_MAX_ROWS && rows > DENSE_MAX_ROWS / 2) {

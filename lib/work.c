@@ -40,24 +40,11 @@ static int grow(void **p, size_t bytes)
 
 #define GROW(ptr, count) (grow((void **)&(ptr), (count) * sizeof *(ptr)))
 
-/* Rows a system can have: its held directions, plus the free ones of every
-   friction channel that may stick. */
-static size_t max_rows(const struct gx_system *sys)
-{
-    size_t r = 0;
-    for (size_t i = 0; i < sys->n; i++) {
-        const gx_load *ld = &sys->loads[i];
-        r += (size_t)(ld->nv + ld->nw);
-        if (ld->has_friction) r += (size_t)(ld->nfv + ld->nfw);
-    }
-    return r;
-}
-
 /* Per-load arrays (n) and per-row arrays (rows); the friction iteration's
    only for systems with friction. */
 int gx_work_reserve(struct gx_work *w, const struct gx_system *sys)
 {
-    size_t n = sys->n, rows = max_rows(sys), q = 6 * (n + 1);
+    size_t n = sys->n, rows = sys->max_rows, q = 6 * (n + 1);
     gx_layout *L = &w->lay;
     if (w->cap < n) {
         if (GROW(L->off, n) || GROW(L->held, n) || GROW(L->stick_v, n) || GROW(L->stick_w, n) ||
