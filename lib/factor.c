@@ -466,6 +466,7 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
     int cur = 0, have = 0;
     size_t next = 0;
     for (size_t i = 0; i < sys->n; i++) {
+        gx_prefetch_load(sys, i, GX_LOAD_LINE(Bw));
         next = gx_layout_load(L, sys, i, next);
         int n = lay_rows(L, i);
         if (!n) continue;
@@ -598,6 +599,7 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
     gx_psum fs;
     gx_ps_init(&fs, 6);
     for (size_t i = 0; i < sys->n; i++) {
+        gx_prefetch_load(sys, i, GX_LOAD_LINE(a_ang));
         const gx_load *ld = &sys->loads[i];
         int n = lay_rows(L, i);
         double W[6];
@@ -725,6 +727,7 @@ static void forward_sweep(gx_factor *F, const struct gx_system *sys, const gx_la
     gx_psum ts;
     gx_ps_init(&ts, 6);
     for (size_t i = 0; i < sys->n; i++) {
+        gx_prefetch_load(sys, i, GX_LOAD_LINE(dual));
         int n = lay_rows(L, i);
         if (!n) continue;
         forward_load(F, sys, L, i, n, y + L->off[i], F->pg + 6 * i, ts.cur);

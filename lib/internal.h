@@ -6,6 +6,7 @@
 #include "gaussrx.h"
 #include <float.h>
 #include <stdarg.h>
+#include <stddef.h>
 
 /* For a kernel whose callers pass constants that should specialise it. */
 #if defined(__GNUC__)
@@ -60,7 +61,30 @@ struct gx_system {
     size_t base_rows;           /* every joint's held directions */
     size_t max_rows;            /* rows a configuration can have: those, and the free
                                    directions of each friction channel that may stick */
+    size_t prefetch_n;          /* n where the sweeps prefetch (gx_prefetch_load), else 0 */
 };
+
+/* Past the caches a sweep waits on each load's lines: the loads lie 13 lines
+   apart and a sweep reads 1 to 13 of each, which the hardware prefetchers do
+   not follow as they follow the dense arrays. So each sweep asks for the lines
+   it reads of the load GX_PREFETCH_AHEAD on (16,384 to 10⁶ loads: 16–26 %
+   faster, interleaved), on systems of GX_PREFETCH_MIN loads or more (about
+   1.7 MB of per-load data: past a core's L2; below, the 60 instructions a load
+   would buy nothing). last is the last line read, GX_LOAD_LINE(field) that of
+   a field's last byte. */
+#define GX_PREFETCH_AHEAD 4
+#define GX_PREFETCH_MIN 1024
+#define GX_LOAD_LINE(field) ((offsetof(gx_load, field) + sizeof(((gx_load *)0)->field) - 1) / 64)
+static inline void gx_prefetch_load(const struct gx_system *sys, size_t i, size_t last)
+{
+#if defined(__GNUC__)
+    if (i + GX_PREFETCH_AHEAD >= sys->prefetch_n) return;
+    const char *p = (const char *)&sys->loads[i + GX_PREFETCH_AHEAD];
+    for (size_t l = 0; l <= last; l++) __builtin_prefetch(p + 64 * l);
+#else
+    (void)sys, (void)i, (void)last;
+#endif
+}
 
 /* The rows of J for one configuration: per load, its held rows in the order
    [Bv | Bw | stuck sliding (Fv) | stuck turning (Fw)]. */

@@ -362,6 +362,7 @@ gx_system *gx_system_new(const gx_system_def *def, gx_error *err)
         sys->base_rows += (size_t)(ld->nv + ld->nw);
         sys->max_rows += (size_t)(ld->nv + ld->nw) + (ld->has_friction ? (size_t)(ld->nfv + ld->nfw) : 0);
     }
+    sys->prefetch_n = sys->n >= GX_PREFETCH_MIN ? sys->n : 0;
     sys->opt = def->options;
     sys->opt.release = NULL;
     sys->opt.n_release = 0;

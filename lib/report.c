@@ -198,6 +198,7 @@ static size_t report_pass(const struct gx_system *sys, const struct gx_work *w, 
     v3_set(m->carrier.linear, q);
     v3_set(m->carrier.angular, q + 3);
     for (size_t i = 0; i < sys->n; i++) {
+        gx_prefetch_load(sys, i, GX_LOAD_LINE(C));
         const gx_load *ld = &sys->loads[i];
         const double *qi = q + 6 * (i + 1);
         m3_mul_v(m->loads[i].linear, ld->C, qi);
