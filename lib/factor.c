@@ -513,7 +513,6 @@ static inline const double (*dual_rows(const struct gx_system *sys, const gx_lay
     return (const double (*)[3])(sys->loads[i].dual ? L->ed[L->off[i]] : L->e[L->off[i]]);
 }
 
-
 /* Load i's part of the first sweep for its rows' y (n > 0): P_i β_i into pg,
    and its term −Ψ_iᵀ P_i β_i into t. */
 static inline void forward_load(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i,
@@ -600,6 +599,7 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
     gx_ps_init(&fs, 6);
     for (size_t i = 0; i < sys->n; i++) {
         gx_prefetch_load(sys, i, GX_LOAD_LINE(a_ang));
+        gx_prefetch_rows(sys, L, i);
         const gx_load *ld = &sys->loads[i];
         int n = lay_rows(L, i);
         double W[6];
@@ -728,6 +728,7 @@ static void forward_sweep(gx_factor *F, const struct gx_system *sys, const gx_la
     gx_ps_init(&ts, 6);
     for (size_t i = 0; i < sys->n; i++) {
         gx_prefetch_load(sys, i, GX_LOAD_LINE(dual));
+        gx_prefetch_rows(sys, L, i);
         int n = lay_rows(L, i);
         if (!n) continue;
         forward_load(F, sys, L, i, n, y + L->off[i], F->pg + 6 * i, ts.cur);
@@ -736,7 +737,6 @@ static void forward_sweep(gx_factor *F, const struct gx_system *sys, const gx_la
     gx_ps_total(&ts, t);
     carrier_solve(F, t);
 }
-
 
 /* One step of refinement: x += A⁻¹ r, with R, M and q̈ of the new x from the
    same sweep (three sweeps with the residual's, not four); *dd = ‖A⁻¹ r‖². */
@@ -890,8 +890,9 @@ double gx_condition_estimate(gx_factor *F, const gx_layout *L)
 
 /* A sharper estimate of ‖A⁻¹‖₁ in place of the bound, where the bound is
    worse: one unit column of A⁻¹ (one sweep, or none where the back pass found
-   it), and where that does not reach the bound, Hager's estimate (five to ten solves: more sweeps than the solve
-   itself). The caller asks only where the bound would raise a warning. */
+   it), and where that does not reach the bound, Hager's estimate (five to ten
+   solves: more sweeps than the solve itself). The caller asks only where the
+   bound would raise a warning. */
 double gx_condition_sharpen(gx_factor *F, const struct gx_system *sys, const gx_layout *L)
 {
     if (F->kind == GX_SOLVER_DENSE || F->sharpened || L->n_rows == 0) return F->cond;
