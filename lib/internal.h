@@ -68,12 +68,12 @@ struct gx_system {
    apart and a sweep reads 1 to 13 of each, which the hardware prefetchers do
    not follow as they follow the dense arrays. So each sweep asks for the lines
    it reads of the load GX_PREFETCH_AHEAD on (16,384 to 10⁶ loads: 16–26 %
-   faster, interleaved), on systems of GX_PREFETCH_MIN loads or more (about
-   1.7 MB of per-load data: past a core's L2; below, the 60 instructions a load
-   would buy nothing). last is the last line read, GX_LOAD_LINE(field) that of
-   a field's last byte. */
+   faster, interleaved), on systems of GX_PREFETCH_MIN loads or more (14 MB of
+   per-load data; from the last-level cache the 60 instructions a load cost
+   more than they save: 2,048 loads +3 %, 4,096 +2 %, 8,192 even). last is the
+   last line read, GX_LOAD_LINE(field) that of a field's last byte. */
 #define GX_PREFETCH_AHEAD 4
-#define GX_PREFETCH_MIN 1024
+#define GX_PREFETCH_MIN 8192
 #define GX_LOAD_LINE(field) ((offsetof(gx_load, field) + sizeof(((gx_load *)0)->field) - 1) / 64)
 static inline void gx_prefetch_load(const struct gx_system *sys, size_t i, size_t last)
 {
