@@ -144,8 +144,7 @@ void gx_residual(const struct gx_system *sys, const gx_layout *L, const double *
 {
     gx_resid z = {0, 0, 0, 0, 0, 0};
     for (size_t i = 0; i < sys->n; i++) {
-        gx_prefetch_load(sys, i, GX_LOAD_LINE(cw));
-        gx_prefetch_rows(sys, L, i);
+        gx_prefetch_load_rows(sys, L, i, GX_LOAD_LINE(cw));
         int n = lay_rows(L, i);
         if (!n) continue;
         const gx_load *ld = &sys->loads[i];

@@ -598,8 +598,7 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
     gx_psum fs;
     gx_ps_init(&fs, 6);
     for (size_t i = 0; i < sys->n; i++) {
-        gx_prefetch_load(sys, i, GX_LOAD_LINE(a_ang));
-        gx_prefetch_rows(sys, L, i);
+        gx_prefetch_load_rows(sys, L, i, GX_LOAD_LINE(a_ang));
         const gx_load *ld = &sys->loads[i];
         int n = lay_rows(L, i);
         double W[6];
@@ -727,8 +726,7 @@ static void forward_sweep(gx_factor *F, const struct gx_system *sys, const gx_la
     gx_psum ts;
     gx_ps_init(&ts, 6);
     for (size_t i = 0; i < sys->n; i++) {
-        gx_prefetch_load(sys, i, GX_LOAD_LINE(dual));
-        gx_prefetch_rows(sys, L, i);
+        gx_prefetch_load_rows(sys, L, i, GX_LOAD_LINE(dual));
         int n = lay_rows(L, i);
         if (!n) continue;
         forward_load(F, sys, L, i, n, y + L->off[i], F->pg + 6 * i, ts.cur);

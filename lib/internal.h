@@ -101,19 +101,23 @@ typedef struct gx_layout {
 
 enum { GX_AX_V = 1, GX_AX_W = 2 };
 
-/* The same for the rows of the load GX_PREFETCH_AHEAD on (at most 6 × 24
-   bytes), in the sweeps after the factor, which laid them out: their stream
-   has gaps the prefetchers lose too (65,536 and 10⁶ loads: 7–8 % faster). */
-static inline void gx_prefetch_rows(const struct gx_system *sys, const gx_layout *L, size_t i)
+/* The same, and the layout rows of that load (at most 6 × 24 bytes), for the
+   sweeps after the factor, which laid them out: their stream has gaps the
+   prefetchers lose too (65,536 and 10⁶ loads: 7–8 % faster). One test for
+   both: with two, GCC compiled the friction sweeps' vector code less well
+   (+250 instructions a Soyuz-like solve). */
+static inline void gx_prefetch_load_rows(const struct gx_system *sys, const gx_layout *L, size_t i, size_t last)
 {
 #if defined(__GNUC__)
     if (i + GX_PREFETCH_AHEAD >= sys->prefetch_n) return;
-    const char *p = (const char *)L->e[L->off[i + GX_PREFETCH_AHEAD]];
-    __builtin_prefetch(p);
-    __builtin_prefetch(p + 64);
-    __builtin_prefetch(p + 128);
+    const char *p = (const char *)&sys->loads[i + GX_PREFETCH_AHEAD];
+    for (size_t l = 0; l <= last; l++) __builtin_prefetch(p + 64 * l);
+    const char *e = (const char *)L->e[L->off[i + GX_PREFETCH_AHEAD]];
+    __builtin_prefetch(e);
+    __builtin_prefetch(e + 64);
+    __builtin_prefetch(e + 128);
 #else
-    (void)sys, (void)L, (void)i;
+    (void)sys, (void)L, (void)i, (void)last;
 #endif
 }
 
