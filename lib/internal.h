@@ -75,15 +75,17 @@ struct gx_system {
 #define GX_PREFETCH_AHEAD 4
 #define GX_PREFETCH_MIN 8192
 #define GX_LOAD_LINE(field) ((offsetof(gx_load, field) + sizeof(((gx_load *)0)->field) - 1) / 64)
-static inline void gx_prefetch_load(const struct gx_system *sys, size_t i, size_t last)
+static inline void gx_prefetch_lines(const void *p, size_t last)
 {
 #if defined(__GNUC__)
-    if (i + GX_PREFETCH_AHEAD >= sys->prefetch_n) return;
-    const char *p = (const char *)&sys->loads[i + GX_PREFETCH_AHEAD];
-    for (size_t l = 0; l <= last; l++) __builtin_prefetch(p + 64 * l);
+    for (size_t l = 0; l <= last; l++) __builtin_prefetch((const char *)p + 64 * l);
 #else
-    (void)sys, (void)i, (void)last;
+    (void)p, (void)last;
 #endif
+}
+static inline void gx_prefetch_load(const struct gx_system *sys, size_t i, size_t last)
+{
+    if (i + GX_PREFETCH_AHEAD < sys->prefetch_n) gx_prefetch_lines(&sys->loads[i + GX_PREFETCH_AHEAD], last);
 }
 
 /* The rows of J for one configuration: per load, its held rows in the order
@@ -108,17 +110,9 @@ enum { GX_AX_V = 1, GX_AX_W = 2 };
    (+250 instructions a Soyuz-like solve). */
 static inline void gx_prefetch_load_rows(const struct gx_system *sys, const gx_layout *L, size_t i, size_t last)
 {
-#if defined(__GNUC__)
     if (i + GX_PREFETCH_AHEAD >= sys->prefetch_n) return;
-    const char *p = (const char *)&sys->loads[i + GX_PREFETCH_AHEAD];
-    for (size_t l = 0; l <= last; l++) __builtin_prefetch(p + 64 * l);
-    const char *e = (const char *)L->e[L->off[i + GX_PREFETCH_AHEAD]];
-    __builtin_prefetch(e);
-    __builtin_prefetch(e + 64);
-    __builtin_prefetch(e + 128);
-#else
-    (void)sys, (void)L, (void)i, (void)last;
-#endif
+    gx_prefetch_lines(&sys->loads[i + GX_PREFETCH_AHEAD], last);
+    gx_prefetch_lines(L->e[L->off[i + GX_PREFETCH_AHEAD]], 2);
 }
 
 static inline int lay_rows(const gx_layout *L, size_t i) { return L->ntr[i] + L->nro[i]; }

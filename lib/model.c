@@ -356,11 +356,12 @@ gx_system *gx_system_new(const gx_system_def *def, gx_error *err)
     for (size_t i = 0; i < sys->n; i++) {
         sys->loads[i].name = copy_string(&cursor, def->loads[i].body.name);
         build_load(sys, &sys->loads[i], &def->loads[i], def->gravity);
-        sys->any_friction |= sys->loads[i].has_friction;
-        sys->any_dual |= sys->loads[i].dual;
         const gx_load *ld = &sys->loads[i];
-        sys->base_rows += (size_t)(ld->nv + ld->nw);
-        sys->max_rows += (size_t)(ld->nv + ld->nw) + (ld->has_friction ? (size_t)(ld->nfv + ld->nfw) : 0);
+        sys->any_friction |= ld->has_friction;
+        sys->any_dual |= ld->dual;
+        size_t held = (size_t)(ld->nv + ld->nw);
+        sys->base_rows += held;
+        sys->max_rows += held + (ld->has_friction ? (size_t)(ld->nfv + ld->nfw) : 0);
     }
     sys->prefetch_n = sys->n >= GX_PREFETCH_MIN ? sys->n : 0;
     sys->opt = def->options;

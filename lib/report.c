@@ -251,8 +251,8 @@ static void fill_diagnostics(const struct gx_system *sys, struct gx_work *w, gx_
     d->residual = bn > 0 ? sqrt(res / bn) : sqrt(res);
     double den = (n ? w->fac.anorm : 0) * sqrt(xn) + sqrt(bn);
     d->backward_error = den > 0 ? sqrt(res) / den : sqrt(res);
-    /* the structured solver's estimate is a bound, sharpened (at the cost of
-       several solves) only where the bound alone would warn */
+    /* the structured solver's estimate is a bound, sharpened (a column of A⁻¹,
+       and Hager's solves if that falls short) only where the bound would warn */
     if (gx_would_warn(w->cond, d->backward_error)) w->cond = gx_condition_sharpen(&w->fac, sys, &w->lay);
     d->constraint_violation = viol;
     d->condition_estimate = w->cond;
@@ -289,13 +289,15 @@ static void config_warnings(gx_solution *s, const gx_config_result *cr, double c
         warn(s, "friction_indeterminate", "/options/friction",
              "%splain iteration diverges here but the accelerated method converged: another consistent "
              "solution may exist (Painleve regime)", when);
+    if (!gx_would_warn(cond, berr)) return;
+    double e = fmax(berr, DBL_EPSILON);
     if (cond > GX_COND_WARN)
         warn(s, "ill_conditioned", "", "%scondition estimate %.3g exceeds 1e12: expect fewer correct digits",
              when, cond);
-    else if (cond * fmax(berr, DBL_EPSILON) > GX_FWD_WARN)
+    else
         warn(s, "ill_conditioned", "",
              "%scondition estimate %.3g times backward error %.3g: the reactions may have only about %.0f correct "
-             "digits", when, cond, fmax(berr, DBL_EPSILON), fmax(0.0, -log10(cond * fmax(berr, DBL_EPSILON))));
+             "digits", when, cond, e, fmax(0.0, -log10(cond * e)));
 }
 
 /* options.solver "auto": the structured solve is the faster one from a single
