@@ -291,10 +291,7 @@ static void test_structured_condition_estimate_is_near_the_exact_one(void **stat
     for (uint64_t seed = 1; seed <= 60; seed++) {
         gx_system_def def;
         tl_random_system(seed, 4 + (size_t)(seed % 29), NULL, &def);
-        /* a carrier a million times lighter: the coupling term dominates A */
-        def.carrier.mass *= 1e-6;
-        for (int a = 0; a < 3; a++)
-            for (int b = 0; b < 3; b++) def.carrier.inertia[a][b] *= 1e-6;
+        tl_scale_carrier(&def, 1e-6);   /* the coupling term dominates A */
         def.options.solver = GX_SOLVER_DENSE;
         def.options.include_matrix = 1;
         gx_system *sysd = tl_system_new_ok(&def);

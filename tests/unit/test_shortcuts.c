@@ -93,12 +93,7 @@ static void test_the_back_pass_finds_the_condition_column(void **state)
         gx_system_def def;
         tl_random_system(7300 + seed, 50 * seed, NULL, &def);
         def.options.solver = GX_SOLVER_STRUCTURED;
-        if (seed % 2) {
-            /* a carrier a million times lighter: the coupling term dominates A */
-            def.carrier.mass *= 1e-6;
-            for (int a = 0; a < 3; a++)
-                for (int b = 0; b < 3; b++) def.carrier.inertia[a][b] *= 1e-6;
-        }
+        if (seed % 2) tl_scale_carrier(&def, 1e-6);   /* the coupling term dominates A */
         gx_system *sys = tl_system_new_ok(&def);
         gx_solution *sol = gx_solution_new();
         tl_solve_ok(sys, sol);

@@ -349,6 +349,13 @@ void tl_system_def_free(gx_system_def *def)
     def->n_loads = 0;
 }
 
+void tl_scale_carrier(gx_system_def *def, double f)
+{
+    def->carrier.mass *= f;
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) def->carrier.inertia[a][b] *= f;
+}
+
 void tl_system_def_copy(gx_system_def *dst, const gx_system_def *src)
 {
     *dst = *src;

@@ -138,6 +138,9 @@ void tl_random_system(uint64_t seed, size_t L, const tl_system_opts *opts, gx_sy
 void tl_system_def_free(gx_system_def *def);
 /* Deep copy (loads array and names); free the copy with tl_system_def_free. */
 void tl_system_def_copy(gx_system_def *dst, const gx_system_def *src);
+/* The carrier's mass and inertia times f, its forces as drawn (f = 1e-6: the
+   coupling term dominates A, and the structured condition bound is sharpened). */
+void tl_scale_carrier(gx_system_def *def, double f);
 
 /* The test's own orthonormal bases of a joint (carrier axes, rows): the span of
    the held translation / rotation directions and its orthogonal complement. */
