@@ -146,29 +146,7 @@ void gx_residual(const struct gx_system *sys, const gx_layout *L, const double *
     for (size_t i = 0; i < sys->n; i++) {
         gx_prefetch_load_rows(sys, L, i, GX_LOAD_LINE(cw));
         int n = lay_rows(L, i);
-        if (!n) continue;
-        const gx_load *ld = &sys->loads[i];
-        const double *qi = q + 6 * (i + 1);
-        double rel[6], p0[6];
-        /* J_i q̈ + c_i over all six directions: pole(q̈_i) − Ψ_i q̈_0 + c_i */
-        gx_psi(ld->r0, q, p0);
-        gx_pole_acc(ld, qi, qi + 3, rel);
-        v3_sub(rel, rel, p0);
-        v3_add(rel, rel, ld->cv);
-        v3_sub(rel + 3, qi + 3, p0 + 3);
-        v3_add(rel + 3, rel + 3, ld->cw);
-        size_t o = L->off[i];
-        gx_rows_dot((const double (*)[3])L->e[o], L->ntr[i], n, L->ax[i], rel, r + o);
-        for (int k = 0; k < n; k++) {
-            double v = r[o + k], xk = x[o + k], bk = b[o + k];
-            r[o + k] = -v;
-            z.bx += bk * xk;
-            z.rx += v * xk;
-            z.rr += v * v;
-            z.bb += bk * bk;
-            z.xx += xk * xk;
-            if (fabs(v) > z.viol) z.viol = fabs(v);
-        }
+        if (n) gx_resid_load(sys, L, i, n, q, x, b, r, &z);
     }
     *st = z;
 }

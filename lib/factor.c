@@ -456,6 +456,7 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
     fs.r0max = 1.0;
     fs.anorm = fs.dinv = 0.0;
     fs.dinv_load = 0;
+    F->spec = 0;
     gx_ps_init(&fs.ks, NTRI);
     gx_ps_init(&fs.ts, 6);
     gx_ps_init(&fs.rs, 10);
@@ -591,9 +592,10 @@ static inline double probe_load(const gx_factor *F, const struct gx_system *sys,
 static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx_layout *L,
                                         const double *Pf, const double *Qf, const double *base, const double *N,
                                         const double *ph, const double *u, int add, double *x, double *q,
-                                        double *xs, double *dz, double *dd, const probe_col *pc, double *pn)
+                                        double *xs, double *dz, double *dd, double *xx, const probe_col *pc,
+                                        double *pn)
 {
-    double d2 = 0, p1 = 0;
+    double d2 = 0, x2 = 0, p1 = 0;
     double f0[6], z0f[6] = {0, 0, 0, 0, 0, 0}, z = 0;
     gx_psum fs;
     gx_ps_init(&fs, 6);
@@ -616,6 +618,7 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
                 for (int k = 0; k < n; k++) {
                     xi[k] += dx[k];
                     d2 += dx[k] * dx[k];
+                    x2 += xi[k] * xi[k];
                 }
             } else {
                 gx_rows_dot(dual_rows(sys, L, i), L->ntr[i], n, L->ax[i], W, xi);
@@ -631,6 +634,7 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
     }
     if (dz) *dz = z + gx_carrier_delta_z(sys, z0f);
     if (dd) *dd = d2;
+    if (xx) *xx = x2;
     if (pn) *pn = p1;
     if (!q) return;
     gx_ps_total(&fs, f0);
@@ -646,10 +650,10 @@ void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layo
 {
     probe_col pc;
     if (probe && probe_setup(F, sys, L, &pc)) {
-        back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz, NULL, &pc, &F->probe);
+        back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz, NULL, NULL, &pc, &F->probe);
         F->have_probe = 1;
     } else {
-        back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz, NULL, NULL, NULL);
+        back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz, NULL, NULL, NULL, NULL);
     }
 }
 
@@ -715,16 +719,17 @@ void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_
     gx_ps_total(&us, u);
     for (int k = 0; k < 6; k++) u[k] += F->u0[k];
     /* an iteration's sweep (no q̈) compiled apart from the round's last */
-    if (q) back_sweep(F, sys, L, Pf, Qf, F->pb, N, ph, u, 0, x, q, xs, dz, NULL, NULL, NULL);
-    else back_sweep(F, sys, L, NULL, NULL, F->pb, N, ph, u, 0, x, NULL, xs, dz, NULL, NULL, NULL);
+    if (q) back_sweep(F, sys, L, Pf, Qf, F->pb, N, ph, u, 0, x, q, xs, dz, NULL, NULL, NULL, NULL);
+    else back_sweep(F, sys, L, NULL, NULL, F->pb, N, ph, u, 0, x, NULL, xs, dz, NULL, NULL, NULL, NULL);
 }
 
 /* The first sweep of a solve for any right-hand side y (rows): P_i β_i into
-   F->pg, and the carrier's t. */
+   F->pg, and the carrier's t (K⁻¹ not yet applied). */
 static void forward_sweep(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *y, double *t)
 {
     gx_psum ts;
     gx_ps_init(&ts, 6);
+    F->spec = 0;
     for (size_t i = 0; i < sys->n; i++) {
         gx_prefetch_load_rows(sys, L, i, GX_LOAD_LINE(dual));
         int n = lay_rows(L, i);
@@ -733,17 +738,44 @@ static void forward_sweep(gx_factor *F, const struct gx_system *sys, const gx_la
         gx_ps_next(&ts);
     }
     gx_ps_total(&ts, t);
-    carrier_solve(F, t);
+}
+
+/* gx_residual, and in the same sweep forward_sweep on the r it forms, for the
+   refinement step that follows it from GX_SPEC_MIN loads (F->spec): the rows
+   are in cache as they are formed, and the same sums in the same order give
+   the same step. */
+void gx_structured_residual(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *q,
+                            const double *x, const double *b, double *r, gx_resid *st)
+{
+    gx_resid z = {0, 0, 0, 0, 0, 0};
+    gx_psum ts;
+    gx_ps_init(&ts, 6);
+    for (size_t i = 0; i < sys->n; i++) {
+        gx_prefetch_load_rows(sys, L, i, GX_LOAD_LINE(cw));
+        int n = lay_rows(L, i);
+        if (!n) continue;
+        gx_resid_load(sys, L, i, n, q, x, b, r, &z);
+        forward_load(F, sys, L, i, n, r + L->off[i], F->pg + 6 * i, ts.cur);
+        gx_ps_next(&ts);
+    }
+    gx_ps_total(&ts, F->tspec);
+    F->spec = 1;
+    *st = z;
 }
 
 /* One step of refinement: x += A⁻¹ r, with R, M and q̈ of the new x from the
-   same sweep (three sweeps with the residual's, not four); *dd = ‖A⁻¹ r‖². */
+   same sweep; *dd = ‖A⁻¹ r‖², *xx the new ‖x‖². The first sweep is the
+   residual's where that ran it (F->spec). */
 void gx_structured_refine(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                          const double *Qf, const double *r, double *x, double *q, double *xs, double *dd)
+                          const double *Qf, const double *r, double *x, double *q, double *xs, double *dd,
+                          double *xx)
 {
     double u[6];
-    forward_sweep(F, sys, L, r, u);
-    back_sweep(F, sys, L, Pf, Qf, F->pg, NULL, NULL, u, 1, x, q, xs, NULL, dd, NULL, NULL);
+    if (F->spec) memcpy(u, F->tspec, sizeof u);
+    else forward_sweep(F, sys, L, r, u);
+    F->spec = 0;
+    carrier_solve(F, u);
+    back_sweep(F, sys, L, Pf, Qf, F->pg, NULL, NULL, u, 1, x, q, xs, NULL, dd, xx, NULL, NULL);
 }
 
 /* x ← A⁻¹ x for any right-hand side in x (Hager's condition estimate). */
@@ -751,6 +783,7 @@ static void solve_structured(gx_factor *F, const struct gx_system *sys, const gx
 {
     double t[6];
     forward_sweep(F, sys, L, x, t);
+    carrier_solve(F, t);
     for (size_t i = 0; i < sys->n; i++) {
         int n = lay_rows(L, i);
         if (n) back_load(F, sys, L, i, n, t, F->pg + 6 * i, x + L->off[i]);

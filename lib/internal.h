@@ -88,6 +88,13 @@ static inline void gx_prefetch_load(const struct gx_system *sys, size_t i, size_
     if (i + GX_PREFETCH_AHEAD < sys->prefetch_n) gx_prefetch_lines(&sys->loads[i + GX_PREFETCH_AHEAD], last);
 }
 
+/* From this many loads the residual sweep also runs the first sweep of a
+   refinement step on the rows it forms (gx_structured_residual): there a step
+   is the rule (the bench's systems refine from 4,096 loads), and the sweep it
+   saves reads the loads from memory; below, a step is rare and the work
+   (140 instructions a load) would mostly be spent for nothing. */
+#define GX_SPEC_MIN 4096
+
 /* The rows of J for one configuration: per load, its held rows in the order
    [Bv | Bw | stuck sliding (Fv) | stuck turning (Fw)]. */
 typedef struct gx_layout {
@@ -129,6 +136,9 @@ typedef struct gx_factor {
     double u0[6];               /* K⁻¹ t, t the carrier's right-hand side of the factor pass's b:
                                    q̈_0 − a0 of the solution without friction */
     double K[36], LK[36];       /* carrier's effective inertia and its factor */
+    int spec;                   /* pg and tspec hold the first sweep of a refinement step for
+                                   the residual gx_structured_residual left in w->r */
+    double tspec[6];
     /* dense */
     double *A;                  /* n×n, row-major; lower triangle holds the factor */
     double *hbuf;               /* H and 𝓜₀⁻¹Hᵀ while A is formed: 12 rows */
@@ -180,6 +190,7 @@ struct gx_work {
                                    ensure_b in solve.c does, when the residual needs it) */
     int have_zero;              /* x, q̈ are the current layout's solution without friction */
     int checked;                /* gx_refine has seen the current x */
+    int res_pending;            /* res is not yet that of x: the report pass sums it (gx_refine) */
     int q_stale;                /* a structured friction iteration left q̈ behind x (gx_refine mends it) */
     int dz_valid;               /* dz is min ΔZ at the current x (that iteration's sweep found it) */
     double dz;
@@ -263,7 +274,10 @@ void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_
                             const double *ph, const double *uh, const double *Pf, const double *Qf, double *x,
                             double *q, double *xs, double *dz);
 void gx_structured_refine(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                          const double *Qf, const double *r, double *x, double *q, double *xs, double *dd);
+                          const double *Qf, const double *r, double *x, double *q, double *xs, double *dd,
+                          double *xx);
+void gx_structured_residual(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *q,
+                            const double *x, const double *b, double *r, gx_resid *st);
 double gx_condition_estimate(gx_factor *F, const gx_layout *L);
 double gx_condition_sharpen(gx_factor *F, const struct gx_system *sys, const gx_layout *L);
 void gx_factor_free(gx_factor *F);

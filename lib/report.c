@@ -187,19 +187,28 @@ static void fill_joint(const struct gx_system *sys, const struct gx_work *w, siz
 }
 
 /* One sweep over the loads for the report: the held joints, the
-   accelerations in own axes, min ΔZ body by body (by_body may be NULL).
+   accelerations in own axes, min ΔZ body by body (by_body may be NULL), and
+   the residual where refinement left it to this pass (gx_refine).
    *acc gets the sum of every number written, so one test says all are finite. */
-static size_t report_pass(const struct gx_system *sys, const struct gx_work *w, gx_joint_result *out,
+static size_t report_pass(const struct gx_system *sys, struct gx_work *w, gx_joint_result *out,
                           gx_motion *m, double *by_body, double *dz, double *acc)
 {
     const double *q = w->q;
     double f0[6] = {0, 0, 0, 0, 0, 0}, total = 0, sum = 0;
+    gx_resid rz = {0, 0, 0, 0, 0, 0};
+    int pending = w->res_pending;
     size_t j = 0;
     v3_set(m->carrier.linear, q);
     v3_set(m->carrier.angular, q + 3);
     for (size_t i = 0; i < sys->n; i++) {
-        gx_prefetch_load(sys, i, GX_LOAD_LINE(C));
         const gx_load *ld = &sys->loads[i];
+        if (pending) {
+            gx_prefetch_load_rows(sys, &w->lay, i, GX_LOAD_LINE(C));
+            int n = lay_rows(&w->lay, i);
+            if (n) gx_resid_load(sys, &w->lay, i, n, q, w->x, w->b, NULL, &rz);
+        } else {
+            gx_prefetch_load(sys, i, GX_LOAD_LINE(C));
+        }
         const double *qi = q + 6 * (i + 1);
         m3_mul_v(m->loads[i].linear, ld->C, qi);
         m3_mul_v(m->loads[i].angular, ld->C, qi + 3);
@@ -216,6 +225,10 @@ static size_t report_pass(const struct gx_system *sys, const struct gx_work *w, 
     double z0 = gx_carrier_delta_z(sys, f0);
     if (by_body) by_body[0] = z0;
     *dz = total + z0;
+    if (pending) {
+        w->res = rz;
+        w->res_pending = 0;
+    }
     *acc = sum + q[0] + q[1] + q[2] + q[3] + q[4] + q[5];
     return j;
 }

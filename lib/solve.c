@@ -136,6 +136,19 @@ int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w, int che
     return 0;
 }
 
+/* The residual of the current x into w->r, w->res; from GX_SPEC_MIN loads
+   with the first sweep of the refinement step it will usually call for. */
+static void residual(const struct gx_system *sys, struct gx_work *w)
+{
+    if (w->fac.kind == GX_SOLVER_STRUCTURED && sys->n >= GX_SPEC_MIN) {
+        gx_structured_residual(&w->fac, sys, &w->lay, w->q, w->x, w->b, w->r, &w->res);
+    } else {
+        gx_residual(sys, &w->lay, w->q, w->x, w->b, w->r, &w->res);
+        w->fac.spec = 0;   /* pg no longer belongs to this r */
+    }
+    w->res_pending = 0;
+}
+
 /* The residual b − Ax = −(J q̈ + c) of the current solution, for the
    diagnostics, and iterative refinement while it says rounding cost digits. */
 void gx_refine(const struct gx_system *sys, struct gx_work *w)
@@ -149,7 +162,7 @@ void gx_refine(const struct gx_system *sys, struct gx_work *w)
     if (w->q_stale) gx_apply(sys, L, w->x, Pf, Qf, w->q, w->xs);
     w->q_stale = 0;
     ensure_b(sys, w);
-    gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
+    residual(sys, w);
     if (n == 0) return;
     /* The residual is looked at whatever the condition estimate: the structured
        (Woodbury) route is not backward stable, and at estimates of only 1e3–1e5
@@ -160,28 +173,36 @@ void gx_refine(const struct gx_system *sys, struct gx_work *w)
        it left an error of a tenth of that, under x's own rounding, and a
        further step only moves x by an ulp or two at random (measured at
        65,536 and 10⁶ loads: steps after the first change x by 0.9ε‖x‖ and
-       leave the residual where it was, or raise it). */
-    double prev = INFINITY, dd = INFINITY;
+       leave the residual where it was, or raise it). A step after which
+       refinement stops whatever the residual (the third, or by that rule)
+       leaves the residual to the report pass, which reads the same rows: it
+       is only for the diagnostics. With the step's first sweep in the
+       residual's (GX_SPEC_MIN), 10⁶ loads take five sweeps, not seven. */
+    double prev = INFINITY;
     for (int step = 0; step < 3; step++) {
         double rn = w->res.rr;
         if (rn <= 1e-28 * w->res.bb) break;
         if (!(rn < prev * 1e-2) || rn == 0) break;
-        if (dd <= 16 * DBL_EPSILON * DBL_EPSILON * w->res.xx) break;
         prev = rn;
+        double dd = 0, xx = 0;
         if (F->kind == GX_SOLVER_STRUCTURED) {
-            gx_structured_refine(F, sys, L, Pf, Qf, w->r, w->x, w->q, w->xs, &dd);
+            gx_structured_refine(F, sys, L, Pf, Qf, w->r, w->x, w->q, w->xs, &dd, &xx);
         } else {
             gx_factor_solve(F, sys, L, w->r);
-            dd = 0;
             for (size_t r = 0; r < n; r++) {
                 w->x[r] += w->r[r];
                 dd += w->r[r] * w->r[r];
+                xx += w->x[r] * w->x[r];
             }
             gx_apply(sys, L, w->x, Pf, Qf, w->q, w->xs);
         }
-        gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
         w->refinement_steps++;
         w->dz_valid = 0;
+        if (step == 2 || dd <= 16 * DBL_EPSILON * DBL_EPSILON * xx) {
+            w->res_pending = 1;
+            break;
+        }
+        residual(sys, w);
     }
 }
 

@@ -12,7 +12,13 @@
    - Where the condition bound alone will warn, the back pass also finds the
      unit column of A⁻¹ that sharpens it (lib/factor.c, gx_structured_back):
      its norm must be that of a column of A⁻¹ solved apart, and the estimate
-     the one it implies. */
+     the one it implies.
+   - The residual of a last refinement step is summed by the report pass
+     (lib/report.c): every sum the diagnostics read must be those of a
+     residual sweep of its own, to the bit. From GX_SPEC_MIN loads the
+     residual sweep also runs the next step's first sweep
+     (gx_structured_residual): the step must be the one the plain sweeps give,
+     to the bit. */
 #include "testlib.h"
 #include "internal.h"
 
@@ -42,11 +48,14 @@ static void refine_leaves_nothing(uint64_t seed, size_t n_loads)
     double reported = sol->diagnostics.residual;
     assert_true(fabs(relative_residual(w) - reported) <= 1e-12 * reported);
 
+    /* the report pass summed the last step's residual: the same as a sweep of its own */
     gx_layout *L = &w->lay;
+    gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
+    assert_true(relative_residual(w) == reported);
     double best = reported, trail[FORCED_STEPS];
     for (int k = 0; k < FORCED_STEPS; k++) {
-        double dd;
-        gx_structured_refine(&w->fac, sys, L, NULL, NULL, w->r, w->x, w->q, w->xs, &dd);
+        double dd, xx;
+        gx_structured_refine(&w->fac, sys, L, NULL, NULL, w->r, w->x, w->q, w->xs, &dd, &xx);
         gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
         trail[k] = relative_residual(w);
         best = fmin(best, trail[k]);
@@ -134,11 +143,107 @@ static void test_the_back_pass_finds_the_condition_column(void **state)
     assert_true(probed >= 6);
 }
 
+static int same_resid(const gx_resid *a, const gx_resid *b)
+{
+    return a->bx == b->bx && a->rx == b->rx && a->rr == b->rr && a->bb == b->bb && a->xx == b->xx &&
+           a->viol == b->viol;
+}
+
+/* The solution's residual against a sweep of its own; returns 1 if the
+   report pass summed it (w->r is then still the one before the last step). */
+static int check_reported_residual(gx_system *sys, struct gx_work *w)
+{
+    gx_layout *L = &w->lay;
+    size_t n = L->n_rows;
+    double *r_before = malloc((n ? n : 1) * sizeof *r_before);
+    assert_non_null(r_before);
+    memcpy(r_before, w->r, n * sizeof *r_before);
+    gx_resid reported = w->res;
+    gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
+    if (!same_resid(&reported, &w->res))
+        fail_msg("L = %zu: the reported residual's sums are not a residual sweep's: rr %.17g against %.17g, "
+                 "viol %.17g against %.17g", sys->n, reported.rr, w->res.rr, reported.viol, w->res.viol);
+    int deferred = memcmp(r_before, w->r, n * sizeof *r_before) != 0;
+    free(r_before);
+    return deferred;
+}
+
+/* One refinement step from the work's x, by the residual sweep with the
+   step's first sweep in it (spec) or by the plain sweeps; x after it, and
+   the correction's ‖A⁻¹r‖² in *dd (x + A⁻¹r rounds away the last bits of a
+   correction some 1e-11 of x: dd keeps them). */
+static double *step_from(gx_system *sys, struct gx_work *w, const double *x0, const double *q0, int spec, double *dd)
+{
+    gx_layout *L = &w->lay;
+    size_t n = L->n_rows, nq = 6 * (sys->n + 1);
+    memcpy(w->x, x0, n * sizeof *w->x);
+    memcpy(w->q, q0, nq * sizeof *w->q);
+    if (spec) {
+        gx_structured_residual(&w->fac, sys, L, w->q, w->x, w->b, w->r, &w->res);
+        assert_true(w->fac.spec);
+    } else {
+        gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
+        w->fac.spec = 0;
+    }
+    double xx;
+    gx_structured_refine(&w->fac, sys, L, NULL, NULL, w->r, w->x, w->q, w->xs, dd, &xx);
+    assert_false(w->fac.spec);
+    double *out = malloc(n * sizeof *out);
+    assert_non_null(out);
+    memcpy(out, w->x, n * sizeof *out);
+    return out;
+}
+
+static void test_the_residual_folded_into_other_sweeps_is_the_same(void **state)
+{
+    (void)state;
+    static const size_t sizes[] = {300, 600, 2048, 4096, 16384, 65536};
+    int deferred = 0, systems = 0;
+    for (size_t k = 0; k < sizeof sizes / sizeof *sizes; k++)
+        for (int solver = 0; solver < 2; solver++) {
+            if (solver && sizes[k] > 600) continue;   /* dense: 4,096 rows at most */
+            gx_system_def def;
+            tl_random_system(7500 + k, sizes[k], NULL, &def);
+            def.options.solver = solver ? GX_SOLVER_DENSE : GX_SOLVER_STRUCTURED;
+            if (k % 2) tl_scale_carrier(&def, 1e-3);
+            gx_system *sys = tl_system_new_ok(&def);
+            gx_solution *sol = gx_solution_new();
+            tl_solve_ok(sys, sol);
+            struct gx_work *w = sol->work_;
+            int d = check_reported_residual(sys, w);
+            print_message("[ RESIDUAL ] L = %zu, %s: %d step(s), residual %.3g, %s\n", sizes[k],
+                          solver ? "dense" : "structured", sol->diagnostics.refinement_steps,
+                          sol->diagnostics.residual, d ? "summed by the report pass" : "by its own sweep");
+            deferred += d;
+            systems++;
+            if (!solver && sizes[k] >= GX_SPEC_MIN) {
+                size_t n = w->lay.n_rows, nq = 6 * (sys->n + 1);
+                double *x0 = malloc(n * sizeof *x0), *q0 = malloc(nq * sizeof *q0);
+                assert_non_null(x0);
+                assert_non_null(q0);
+                memcpy(x0, w->x, n * sizeof *x0);
+                memcpy(q0, w->q, nq * sizeof *q0);
+                double da, db, *a = step_from(sys, w, x0, q0, 1, &da), *b = step_from(sys, w, x0, q0, 0, &db);
+                if (memcmp(a, b, n * sizeof *a) != 0 || da != db)
+                    fail_msg("L = %zu: the step from the residual sweep's first sweep is not the plain one "
+                             "(|A⁻¹r|² %.17g against %.17g)", sizes[k], da, db);
+                free(a), free(b), free(x0), free(q0);
+            }
+            gx_solution_free(sol);
+            gx_system_free(sys);
+            tl_system_def_free(&def);
+        }
+    print_message("[ RESIDUAL ] %d of %d solutions had their residual summed by the report pass\n", deferred,
+                  systems);
+    assert_true(deferred >= 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_refinement_leaves_no_step_that_gains),
         cmocka_unit_test(test_the_back_pass_finds_the_condition_column),
+        cmocka_unit_test(test_the_residual_folded_into_other_sweeps_is_the_same),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
