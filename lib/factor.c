@@ -593,14 +593,15 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
                                         const double *Pf, const double *Qf, const double *base, const double *N,
                                         const double *ph, const double *u, int add, double *x, double *q,
                                         double *xs, double *dz, double *dd, double *xx, const probe_col *pc,
-                                        double *pn)
+                                        double *pn, const double *p0, double *pgs, double *tspec)
 {
     double d2 = 0, x2 = 0, p1 = 0;
     double f0[6], z0f[6] = {0, 0, 0, 0, 0, 0}, z = 0;
-    gx_psum fs;
+    gx_psum fs, ts;
     gx_ps_init(&fs, 6);
+    if (p0) gx_ps_init(&ts, 6);
     for (size_t i = 0; i < sys->n; i++) {
-        gx_prefetch_load_rows(sys, L, i, GX_LOAD_LINE(a_ang));
+        gx_prefetch_load_rows(sys, L, i, p0 ? GX_LOAD_LINE(cw) : GX_LOAD_LINE(a_ang));
         const gx_load *ld = &sys->loads[i];
         int n = lay_rows(L, i);
         double W[6];
@@ -631,30 +632,66 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
         if (Pf) { v3_add(W, W, Pf + 3 * i); v3_add(W + 3, W + 3, Qf + 3 * i); }
         gx_push(ld, W, q + 6 * (i + 1), fs.cur);
         gx_ps_next(&fs);
+        if (p0 && n) {
+            double v[6];
+            gx_rows_rate(sys, L, i, n, p0, q + 6 * (i + 1), v);
+            for (int k = 0; k < n; k++) v[k] = -v[k];
+            forward_load(F, sys, L, i, n, v, pgs + 6 * i, ts.cur);
+            gx_ps_next(&ts);
+        }
     }
     if (dz) *dz = z + gx_carrier_delta_z(sys, z0f);
     if (dd) *dd = d2;
     if (xx) *xx = x2;
     if (pn) *pn = p1;
+    if (p0) gx_ps_total(&ts, tspec);
     if (!q) return;
     gx_ps_total(&fs, f0);
     gx_carrier_acc(sys, f0, q);
 }
 
+/* gx_structured_back with spec: a function of its own, as GCC's inlining
+   budget is per function, and four sweeps in one left the kernels (pmv,
+   gx_wrench) out of line in all of them. */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static void back_spec(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
+                      const double *Qf, double *x, double *q, double *xs, double *dz, const probe_col *pc)
+{
+    double p0[6];
+    for (int k = 0; k < 6; k++) p0[k] = sys->a0[k] + F->u0[k];
+    if (pc)
+        back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz, NULL, NULL, pc, &F->probe, p0, F->pg,
+                   F->tspec);
+    else
+        back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz, NULL, NULL, NULL, NULL, p0, F->pg,
+                   F->tspec);
+    for (int k = 0; k < 6; k++) F->dspec[k] = q[k] - p0[k];
+    F->spec = GX_SPEC_BACK;
+}
+
 /* The back pass of the solution without friction (min ΔZ too with dz). With
    probe, the condition estimate's unit column is found in the same sweep, its
    norm kept for gx_condition_sharpen: the caller asks where the bound alone
-   will warn, whatever the backward error (10⁶ loads: one sweep of eight). */
+   will warn, whatever the backward error (10⁶ loads: one sweep of eight).
+   With spec, the first sweep of a refinement step runs in it too, on the
+   rows' residual at the carrier's acceleration p0 = a0 + u its x implies
+   (GX_SPEC_BACK): the sum of the loads' reactions gives q̈_0 only at the end
+   of the sweep. */
 void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                        const double *Qf, double *x, double *q, double *xs, double *dz, int probe)
+                        const double *Qf, double *x, double *q, double *xs, double *dz, int probe, int spec)
 {
     probe_col pc;
-    if (probe && probe_setup(F, sys, L, &pc)) {
-        back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz, NULL, NULL, &pc, &F->probe);
-        F->have_probe = 1;
-    } else {
-        back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz, NULL, NULL, NULL, NULL);
-    }
+    int have_pc = probe && probe_setup(F, sys, L, &pc);
+    if (have_pc) F->have_probe = 1;
+    if (spec) back_spec(F, sys, L, Pf, Qf, x, q, xs, dz, have_pc ? &pc : NULL);
+    else if (have_pc)
+        back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz, NULL, NULL, &pc, &F->probe, NULL, NULL,
+                   NULL);
+    else
+        back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz, NULL, NULL, NULL, NULL, NULL, NULL,
+                   NULL);
 }
 
 /* The solve at friction, from the ideal right-hand side the factor pass
@@ -719,8 +756,9 @@ void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_
     gx_ps_total(&us, u);
     for (int k = 0; k < 6; k++) u[k] += F->u0[k];
     /* an iteration's sweep (no q̈) compiled apart from the round's last */
-    if (q) back_sweep(F, sys, L, Pf, Qf, F->pb, N, ph, u, 0, x, q, xs, dz, NULL, NULL, NULL, NULL);
-    else back_sweep(F, sys, L, NULL, NULL, F->pb, N, ph, u, 0, x, NULL, xs, dz, NULL, NULL, NULL, NULL);
+    if (q) back_sweep(F, sys, L, Pf, Qf, F->pb, N, ph, u, 0, x, q, xs, dz, NULL, NULL, NULL, NULL, NULL, NULL, NULL);
+    else back_sweep(F, sys, L, NULL, NULL, F->pb, N, ph, u, 0, x, NULL, xs, dz, NULL, NULL, NULL, NULL, NULL, NULL,
+                    NULL);
 }
 
 /* The first sweep of a solve for any right-hand side y (rows): P_i β_i into
@@ -759,23 +797,39 @@ void gx_structured_residual(gx_factor *F, const struct gx_system *sys, const gx_
         gx_ps_next(&ts);
     }
     gx_ps_total(&ts, F->tspec);
-    F->spec = 1;
+    F->spec = GX_SPEC_RESID;
     *st = z;
 }
 
 /* One step of refinement: x += A⁻¹ r, with R, M and q̈ of the new x from the
    same sweep; *dd = ‖A⁻¹ r‖², *xx the new ‖x‖². The first sweep is the
-   residual's where that ran it (F->spec). */
+   residual's or the back pass's where they ran it (F->spec). From the back
+   pass's, r = r* + S_iΨ_iδ load by load (GX_SPEC_BACK), and δ's share
+   follows in closed form: β_i moves by S̃_iᵀS_iΨ_iδ, so P_iβ_i by P_iΨ_iδ
+   (P_i S̃_iᵀS_i = P_i) and t by −(K − 𝓜₀)δ; the second sweep then takes
+   u + δ against the pg it left. */
 void gx_structured_refine(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
                           const double *Qf, const double *r, double *x, double *q, double *xs, double *dd,
                           double *xx)
 {
-    double u[6];
+    double u[6], d[6] = {0, 0, 0, 0, 0, 0};
     if (F->spec) memcpy(u, F->tspec, sizeof u);
     else forward_sweep(F, sys, L, r, u);
-    F->spec = 0;
+    if (F->spec == GX_SPEC_BACK) {
+        double Md[6];
+        memcpy(d, F->dspec, sizeof d);
+        v3_scale(Md, sys->m0, d);
+        m3_mul_v(Md + 3, sys->I0, d + 3);
+        for (int a = 0; a < 6; a++) {
+            double s = 0;
+            for (int c = 0; c < 6; c++) s += F->K[6 * a + c] * d[c];
+            u[a] -= s - Md[a];
+        }
+    }
+    F->spec = GX_SPEC_NONE;
     carrier_solve(F, u);
-    back_sweep(F, sys, L, Pf, Qf, F->pg, NULL, NULL, u, 1, x, q, xs, NULL, dd, xx, NULL, NULL);
+    for (int k = 0; k < 6; k++) u[k] += d[k];
+    back_sweep(F, sys, L, Pf, Qf, F->pg, NULL, NULL, u, 1, x, q, xs, NULL, dd, xx, NULL, NULL, NULL, NULL, NULL);
 }
 
 /* x ← A⁻¹ x for any right-hand side in x (Hager's condition estimate). */

@@ -88,12 +88,23 @@ static inline void gx_prefetch_load(const struct gx_system *sys, size_t i, size_
     if (i + GX_PREFETCH_AHEAD < sys->prefetch_n) gx_prefetch_lines(&sys->loads[i + GX_PREFETCH_AHEAD], last);
 }
 
-/* From this many loads the residual sweep also runs the first sweep of a
-   refinement step on the rows it forms (gx_structured_residual): there a step
-   is the rule (the bench's systems refine from 4,096 loads), and the sweep it
-   saves reads the loads from memory; below, a step is rare and the work
-   (140 instructions a load) would mostly be spent for nothing. */
-#define GX_SPEC_MIN 4096
+/* From this many loads a refinement step's first sweep runs in the sweep
+   before it: the back pass's, whose solution then takes a step without its
+   residual being summed first (GX_SPEC_BACK), or the residual's
+   (gx_structured_residual). There a step is the rule (the bench's systems
+   refine from 4,096 loads) and the sweep saved reads the loads from memory:
+   262,144 loads 0.71–0.83, 10⁶ 0.78–0.80 interleaved, 65,536 0.95. Below,
+   the wider sweep cost more than the sweep it saves (4,096 and 16,384 loads
+   +3 %, in the caches) or a step is rare. */
+#define GX_SPEC_MIN 65536
+
+/* What F->pg, F->tspec hold: nothing; the first sweep on the residual in
+   w->r (gx_structured_residual); or on the residual of the solution that
+   gx_structured_back formed, with the carrier at its predicted acceleration
+   p0 rather than the q̈_0 its reactions sum to, which moves each load's rows
+   by S_iΨ_iδ, δ = q̈_0 − p0 (the residual itself is neither stored nor
+   summed). */
+enum { GX_SPEC_NONE = 0, GX_SPEC_RESID, GX_SPEC_BACK };
 
 /* The rows of J for one configuration: per load, its held rows in the order
    [Bv | Bw | stuck sliding (Fv) | stuck turning (Fw)]. */
@@ -136,9 +147,9 @@ typedef struct gx_factor {
     double u0[6];               /* K⁻¹ t, t the carrier's right-hand side of the factor pass's b:
                                    q̈_0 − a0 of the solution without friction */
     double K[36], LK[36];       /* carrier's effective inertia and its factor */
-    int spec;                   /* pg and tspec hold the first sweep of a refinement step for
-                                   the residual gx_structured_residual left in w->r */
+    int spec;                   /* pg and tspec hold the first sweep of a refinement step: GX_SPEC_* */
     double tspec[6];
+    double dspec[6];            /* GX_SPEC_BACK: δ = q̈_0 − p0 (gx_structured_back) */
     /* dense */
     double *A;                  /* n×n, row-major; lower triangle holds the factor */
     double *hbuf;               /* H and 𝓜₀⁻¹Hᵀ while A is formed: 12 rows */
@@ -266,7 +277,7 @@ int gx_factor_build(gx_factor *F, const struct gx_system *sys, gx_layout *L, gx_
                     gx_error *err);
 void gx_factor_solve(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x);
 void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                        const double *Qf, double *x, double *q, double *xs, double *dz, int probe);
+                        const double *Qf, double *x, double *q, double *xs, double *dz, int probe, int spec);
 void gx_structured_unit_response(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i,
                                  const double *g, double *ph, double *uh);
 void gx_structured_unit_solve(const gx_factor *F, const struct gx_system *sys, double *uh);

@@ -186,21 +186,28 @@ static inline double gx_load_delta_z(const gx_load *ld, const double *xs, double
 
 /* Load i's rows (n > 0) of r = b − Ax = −(J q̈ + c), into r unless it is
    NULL, and their terms of the sums in z (gx_residual's, in its order). */
-static inline void gx_resid_load(const struct gx_system *sys, const gx_layout *L, size_t i, int n, const double *q,
-                                 const double *x, const double *b, double *r, gx_resid *z)
+/* (J q̈ + c)_i of load i's rows at the carrier's acceleration q0 and the
+   load's qi: S_i (pole(q̈_i) − Ψ_i q̈_0 + c_i). */
+static inline void gx_rows_rate(const struct gx_system *sys, const gx_layout *L, size_t i, int n, const double *q0,
+                                const double *qi, double *v)
 {
     const gx_load *ld = &sys->loads[i];
-    const double *qi = q + 6 * (i + 1);
-    double rel[6], p0[6], v[6];
-    /* J_i q̈ + c_i over all six directions: pole(q̈_i) − Ψ_i q̈_0 + c_i */
-    gx_psi(ld->r0, q, p0);
+    double rel[6], p0[6];
+    gx_psi(ld->r0, q0, p0);
     gx_pole_acc(ld, qi, qi + 3, rel);
     v3_sub(rel, rel, p0);
     v3_add(rel, rel, ld->cv);
     v3_sub(rel + 3, qi + 3, p0 + 3);
     v3_add(rel + 3, rel + 3, ld->cw);
+    gx_rows_dot((const double (*)[3])L->e[L->off[i]], L->ntr[i], n, L->ax[i], rel, v);
+}
+
+static inline void gx_resid_load(const struct gx_system *sys, const gx_layout *L, size_t i, int n, const double *q,
+                                 const double *x, const double *b, double *r, gx_resid *z)
+{
+    double v[6];
     size_t o = L->off[i];
-    gx_rows_dot((const double (*)[3])L->e[o], L->ntr[i], n, L->ax[i], rel, v);
+    gx_rows_rate(sys, L, i, n, q, q + 6 * (i + 1), v);
     for (int k = 0; k < n; k++) {
         double vk = v[k], xk = x[o + k], bk = b[o + k];
         if (r) r[o + k] = -vk;

@@ -121,7 +121,8 @@ int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w, int che
             /* a friction round's history starts from this solution */
             int z = w->record && sys->any_friction;
             int probe = !F->sharpened && !F->have_probe && gx_would_warn(w->cond, 0.0);
-            gx_structured_back(F, sys, L, NULL, NULL, w->x, w->q, w->xs, z ? &w->dz : NULL, probe);
+            gx_structured_back(F, sys, L, NULL, NULL, w->x, w->q, w->xs, z ? &w->dz : NULL, probe,
+                               check && sys->n >= GX_SPEC_MIN);
             w->dz_valid = z;
         }
     } else {
@@ -162,7 +163,11 @@ void gx_refine(const struct gx_system *sys, struct gx_work *w)
     if (w->q_stale) gx_apply(sys, L, w->x, Pf, Qf, w->q, w->xs);
     w->q_stale = 0;
     ensure_b(sys, w);
-    residual(sys, w);
+    /* where the back pass ran a step's first sweep (GX_SPEC_BACK), the step is
+       taken without the residual before it: from GX_SPEC_MIN loads a step is
+       the rule, and summing the residual first would cost the sweep saved */
+    int blind = F->kind == GX_SOLVER_STRUCTURED && F->spec == GX_SPEC_BACK && n > 0;
+    if (!blind) residual(sys, w);
     if (n == 0) return;
     /* The residual is looked at whatever the condition estimate: the structured
        (Woodbury) route is not backward stable, and at estimates of only 1e3–1e5
@@ -176,14 +181,17 @@ void gx_refine(const struct gx_system *sys, struct gx_work *w)
        leave the residual where it was, or raise it). A step after which
        refinement stops whatever the residual (the third, or by that rule)
        leaves the residual to the report pass, which reads the same rows: it
-       is only for the diagnostics. With the step's first sweep in the
-       residual's (GX_SPEC_MIN), 10⁶ loads take five sweeps, not seven. */
+       is only for the diagnostics. With the first step's first sweep in
+       the back pass (GX_SPEC_MIN), 10⁶ loads take four sweeps, not seven:
+       factor, back, the step's second, report. */
     double prev = INFINITY;
     for (int step = 0; step < 3; step++) {
-        double rn = w->res.rr;
-        if (rn <= 1e-28 * w->res.bb) break;
-        if (!(rn < prev * 1e-2) || rn == 0) break;
-        prev = rn;
+        if (!blind || step > 0) {
+            double rn = w->res.rr;
+            if (rn <= 1e-28 * w->res.bb) break;
+            if (!(rn < prev * 1e-2) || rn == 0) break;
+            prev = rn;
+        }
         double dd = 0, xx = 0;
         if (F->kind == GX_SOLVER_STRUCTURED) {
             gx_structured_refine(F, sys, L, Pf, Qf, w->r, w->x, w->q, w->xs, &dd, &xx);

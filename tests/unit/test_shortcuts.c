@@ -18,7 +18,10 @@
      residual sweep of its own, to the bit. From GX_SPEC_MIN loads the
      residual sweep also runs the next step's first sweep
      (gx_structured_residual): the step must be the one the plain sweeps give,
-     to the bit. */
+     to the bit. There the back pass runs it on the first solution's residual
+     before the carrier's acceleration is summed (GX_SPEC_BACK), and the step
+     corrects for that: it must leave a residual as small as the step from the
+     residual summed apart. */
 #include "testlib.h"
 #include "internal.h"
 
@@ -238,12 +241,62 @@ static void test_the_residual_folded_into_other_sweeps_is_the_same(void **state)
     assert_true(deferred >= 2);
 }
 
+/* The residual ‖b − Ax‖/‖b‖ after one step from the back pass's solution,
+   the step's first sweep done by the back pass (blind) or on the residual
+   summed apart; *dd the step's ‖A⁻¹r‖². */
+static double after_step(gx_system *sys, struct gx_work *w, int blind, double *dd)
+{
+    gx_layout *L = &w->lay;
+    double xx;
+    gx_structured_back(&w->fac, sys, L, NULL, NULL, w->x, w->q, w->xs, NULL, 0, 1);
+    assert_int_equal(w->fac.spec, GX_SPEC_BACK);
+    if (!blind) {
+        gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
+        w->fac.spec = GX_SPEC_NONE;
+    }
+    gx_structured_refine(&w->fac, sys, L, NULL, NULL, w->r, w->x, w->q, w->xs, dd, &xx);
+    gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
+    return relative_residual(w);
+}
+
+static void test_the_step_from_the_back_pass_gains_as_much(void **state)
+{
+    (void)state;
+    static const size_t sizes[] = {4096, 16384, GX_SPEC_MIN};
+    for (size_t k = 0; k < sizeof sizes / sizeof *sizes; k++)
+        for (int light = 0; light < 2; light++) {
+            gx_system_def def;
+            tl_random_system(7700 + 2 * k + (size_t)light, sizes[k], NULL, &def);
+            def.options.solver = GX_SOLVER_STRUCTURED;
+            if (light) tl_scale_carrier(&def, 1e-3);
+            gx_system *sys = tl_system_new_ok(&def);
+            gx_solution *sol = gx_solution_new();
+            tl_solve_ok(sys, sol);
+            struct gx_work *w = sol->work_;
+            if (sizes[k] >= GX_SPEC_MIN) assert_true(sol->diagnostics.refinement_steps >= 1);
+            /* the back pass's solution and its residual, summed apart */
+            gx_structured_back(&w->fac, sys, &w->lay, NULL, NULL, w->x, w->q, w->xs, NULL, 0, 0);
+            gx_residual(sys, &w->lay, w->q, w->x, w->b, w->r, &w->res);
+            double before = relative_residual(w), dd_blind, dd_plain;
+            double blind = after_step(sys, w, 1, &dd_blind), plain = after_step(sys, w, 0, &dd_plain);
+            print_message("[ BLIND    ] L = %zu%s: residual %.3g; after a step from the back pass %.3g, from the "
+                          "residual summed apart %.3g; |A⁻¹r| ratio %.6f\n", sizes[k], light ? " (light carrier)" : "",
+                          before, blind, plain, sqrt(dd_blind / dd_plain));
+            if (!(blind <= 10 * plain || blind <= 1e-14))
+                fail_msg("L = %zu: the step from the back pass leaves %.3g, the plain one %.3g", sizes[k], blind, plain);
+            gx_solution_free(sol);
+            gx_system_free(sys);
+            tl_system_def_free(&def);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_refinement_leaves_no_step_that_gains),
         cmocka_unit_test(test_the_back_pass_finds_the_condition_column),
         cmocka_unit_test(test_the_residual_folded_into_other_sweeps_is_the_same),
+        cmocka_unit_test(test_the_step_from_the_back_pass_gains_as_much),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
