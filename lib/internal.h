@@ -93,9 +93,10 @@ static inline void gx_prefetch_load(const struct gx_system *sys, size_t i, size_
    residual being summed first (GX_SPEC_BACK), or the residual's
    (gx_structured_residual). There a step is the rule (the bench's systems
    refine from 4,096 loads) and the sweep saved reads the loads from memory:
-   262,144 loads 0.71–0.83, 10⁶ 0.78–0.80 interleaved, 65,536 0.95. Below,
-   the wider sweep cost more than the sweep it saves (4,096 and 16,384 loads
-   +3 %, in the caches) or a step is rare. */
+   with the report pass's residual (gx_refine), 262,144 loads 0.71–0.96 and
+   10⁶ 0.69–0.90 interleaved, 65,536 0.95–1.01. Below, the wider sweep costs
+   more than the sweep it saves (4,096 loads +3 % in two runs, 16,384 up to
+   +3 %: in the caches) or a step is rare. */
 #define GX_SPEC_MIN 65536
 
 /* What F->pg, F->tspec hold: nothing; the first sweep on the residual in

@@ -3,12 +3,12 @@
    (internal.h) after gx_solve.
    - Iterative refinement (lib/solve.c, gx_refine) stops once a step's
      correction is within 4ε‖x‖ or it gains less than 10×: forced on from
-     there, it must not beat the reported residual by 10, unless that is below
-     the 1e-14 ‖b‖ the library aims at. The systems are those where a step is
-     taken: random loads under the light carrier tl_random_system draws (the
-     dense Cholesky is backward stable: its steps gain little either way).
-     Skipping refinement fails this test at 2,048 loads (8.0e-11 against
-     3.6e-12 after a step).
+     there for three steps, the middle of their residuals must not beat the
+     reported one by 10, unless that is below the 1e-14 ‖b‖ the library aims
+     at. The systems are those where a step is taken: random loads under the
+     light carrier tl_random_system draws (the dense Cholesky is backward
+     stable: its steps gain little either way). Skipping refinement fails this
+     test at 2,048 loads (8.0e-11 against 2.3e-12).
    - Where the condition bound alone will warn, the back pass also finds the
      unit column of A⁻¹ that sharpens it (lib/factor.c, gx_structured_back):
      its norm must be that of a column of A⁻¹ solved apart, and the estimate
@@ -66,9 +66,14 @@ static void refine_leaves_nothing(uint64_t seed, size_t n_loads)
     print_message("[ REFINE   ] seed %llu, L = %zu: %d step(s), residual %.3g; %d more: %.3g %.3g %.3g\n",
                   (unsigned long long)seed, n_loads, sol->diagnostics.refinement_steps,
                   reported, FORCED_STEPS, trail[0], trail[1], trail[2]);
-    if (reported > 1e-14 && best < 0.1 * reported)
-        fail_msg("seed %llu, L = %zu: refinement stopped at residual %.3g, yet %d more steps reach %.3g",
-                 (unsigned long long)seed, n_loads, reported, FORCED_STEPS, best);
+    /* the forced steps of a refinement that has converged are samples of the
+       residual's noise, which scatters up to 30× here: the middle one is
+       compared, a gain left behind lowering them all */
+    double lo = fmin(trail[0], trail[1]), hi = fmax(trail[0], trail[1]);
+    double mid = fmax(lo, fmin(hi, trail[2]));
+    if (reported > 1e-14 && mid < 0.1 * reported)
+        fail_msg("seed %llu, L = %zu: refinement stopped at residual %.3g, yet %d more steps reach %.3g (best %.3g)",
+                 (unsigned long long)seed, n_loads, reported, FORCED_STEPS, mid, best);
     gx_solution_free(sol);
     gx_system_free(sys);
     tl_system_def_free(&def);
