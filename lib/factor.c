@@ -456,7 +456,7 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
     fs.r0max = 1.0;
     fs.anorm = fs.dinv = 0.0;
     fs.dinv_load = 0;
-    F->spec = 0;
+    F->spec = GX_SPEC_NONE;
     gx_ps_init(&fs.ks, NTRI);
     gx_ps_init(&fs.ts, 6);
     gx_ps_init(&fs.rs, 10);
@@ -588,7 +588,9 @@ static inline double probe_load(const gx_factor *F, const struct gx_system *sys,
    loads with friction, when N is given), and what follows from x in the same sweep:
    every joint's R, M (xs), the accelerations q̈ unless q is NULL (a friction
    iteration needs only the joints), and with dz the least constraint min ΔZ
-   as gx_min_delta_z has it (the history's, at no sweep of its own). */
+   as gx_min_delta_z has it (the history's, at no sweep of its own), and
+   with p0 (q̈ given) a refinement step's first sweep on the rows' residual at
+   the carrier's acceleration p0, into pgs and tspec (gx_structured_back). */
 static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx_layout *L,
                                         const double *Pf, const double *Qf, const double *base, const double *N,
                                         const double *ph, const double *u, int add, double *x, double *q,
@@ -674,8 +676,8 @@ static void back_spec(gx_factor *F, const struct gx_system *sys, const gx_layout
 /* The back pass of the solution without friction (min ΔZ too with dz). With
    probe, the condition estimate's unit column is found in the same sweep, its
    norm kept for gx_condition_sharpen: the caller asks where the bound alone
-   will warn, whatever the backward error (10⁶ loads: one sweep of eight).
-   With spec, the first sweep of a refinement step runs in it too, on the
+   will warn, whatever the backward error (the column costs no sweep of its
+   own). With spec, the first sweep of a refinement step runs in it too, on the
    rows' residual at the carrier's acceleration p0 = a0 + u its x implies
    (GX_SPEC_BACK): the sum of the loads' reactions gives q̈_0 only at the end
    of the sweep. */
@@ -767,7 +769,7 @@ static void forward_sweep(gx_factor *F, const struct gx_system *sys, const gx_la
 {
     gx_psum ts;
     gx_ps_init(&ts, 6);
-    F->spec = 0;
+    F->spec = GX_SPEC_NONE;
     for (size_t i = 0; i < sys->n; i++) {
         gx_prefetch_load_rows(sys, L, i, GX_LOAD_LINE(dual));
         int n = lay_rows(L, i);

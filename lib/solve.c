@@ -145,7 +145,7 @@ static void residual(const struct gx_system *sys, struct gx_work *w)
         gx_structured_residual(&w->fac, sys, &w->lay, w->q, w->x, w->b, w->r, &w->res);
     } else {
         gx_residual(sys, &w->lay, w->q, w->x, w->b, w->r, &w->res);
-        w->fac.spec = 0;   /* pg no longer belongs to this r */
+        w->fac.spec = GX_SPEC_NONE;   /* pg no longer belongs to this r */
     }
     w->res_pending = 0;
 }
