@@ -456,7 +456,6 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
     fs.r0max = 1.0;
     fs.anorm = fs.dinv = 0.0;
     fs.dinv_load = 0;
-    F->spec = GX_SPEC_NONE;
     gx_ps_init(&fs.ks, NTRI);
     gx_ps_init(&fs.ts, 6);
     gx_ps_init(&fs.rs, 10);
@@ -881,6 +880,7 @@ int gx_factor_build(gx_factor *F, const struct gx_system *sys, gx_layout *L, gx_
 {
     F->kind = kind;
     F->cond = 0;
+    F->spec = GX_SPEC_NONE;   /* pg is of the factor before, or of none */
     if (kind == GX_SOLVER_DENSE) {
         F->n = gx_layout_rows(L, sys);
         if (factor_dense(F, sys, L, err)) return -1;

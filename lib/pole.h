@@ -184,8 +184,6 @@ static inline double gx_load_delta_z(const gx_load *ld, const double *xs, double
     return 0.5 * (ld->inv_m * v3_dot(xs, xs) + v3_dot(t, u));
 }
 
-/* Load i's rows (n > 0) of r = b − Ax = −(J q̈ + c), into r unless it is
-   NULL, and their terms of the sums in z (gx_residual's, in its order). */
 /* (J q̈ + c)_i of load i's rows at the carrier's acceleration q0 and the
    load's qi: S_i (pole(q̈_i) − Ψ_i q̈_0 + c_i). */
 static inline void gx_rows_rate(const struct gx_system *sys, const gx_layout *L, size_t i, int n, const double *q0,
@@ -202,6 +200,8 @@ static inline void gx_rows_rate(const struct gx_system *sys, const gx_layout *L,
     gx_rows_dot((const double (*)[3])L->e[L->off[i]], L->ntr[i], n, L->ax[i], rel, v);
 }
 
+/* Load i's rows (n > 0) of r = b − Ax = −(J q̈ + c), into r unless it is
+   NULL, and their terms of the sums in z (gx_residual's, in its order). */
 static inline void gx_resid_load(const struct gx_system *sys, const gx_layout *L, size_t i, int n, const double *q,
                                  const double *x, const double *b, double *r, gx_resid *z)
 {

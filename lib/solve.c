@@ -141,12 +141,10 @@ int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w, int che
    with the first sweep of the refinement step it will usually call for. */
 static void residual(const struct gx_system *sys, struct gx_work *w)
 {
-    if (w->fac.kind == GX_SOLVER_STRUCTURED && sys->n >= GX_SPEC_MIN) {
+    if (w->fac.kind == GX_SOLVER_STRUCTURED && sys->n >= GX_SPEC_MIN)
         gx_structured_residual(&w->fac, sys, &w->lay, w->q, w->x, w->b, w->r, &w->res);
-    } else {
-        gx_residual(sys, &w->lay, w->q, w->x, w->b, w->r, &w->res);
-        w->fac.spec = GX_SPEC_NONE;   /* pg no longer belongs to this r */
-    }
+    else
+        gx_residual(sys, &w->lay, w->q, w->x, w->b, w->r, &w->res);   /* no F->spec is set below GX_SPEC_MIN */
     w->res_pending = 0;
 }
 
@@ -166,7 +164,7 @@ void gx_refine(const struct gx_system *sys, struct gx_work *w)
     /* where the back pass ran a step's first sweep (GX_SPEC_BACK), the step is
        taken without the residual before it: from GX_SPEC_MIN loads a step is
        the rule, and summing the residual first would cost the sweep saved */
-    int blind = F->kind == GX_SOLVER_STRUCTURED && F->spec == GX_SPEC_BACK && n > 0;
+    int blind = F->spec == GX_SPEC_BACK && n > 0;
     if (!blind) residual(sys, w);
     if (n == 0) return;
     /* The residual is looked at whatever the condition estimate: the structured
