@@ -146,12 +146,23 @@ typedef enum gx_solver_kind {
 
 const char *gx_solver_name(gx_solver_kind s);
 
+#define GX_THREADS_AUTO 0xffffffffu
+#define GX_THREADS_MAX 64
+
 typedef struct gx_options {
     double friction_tolerance;      /* > 0; default 1e-10 */
     int friction_max_iterations;    /* 1..10000; default 100 */
     gx_friction_method friction_method;
     gx_solver_kind solver;
     int include_matrix;             /* return A and b */
+    /* Threads one structured solve may share its sweeps over the loads with:
+       1 (default) or 0 the caller's alone; GX_THREADS_AUTO as many as the CPUs
+       this process may use; at most GX_THREADS_MAX. Systems under 16,384 loads solve on
+       the caller's thread.
+       The answers are the same to the bit whatever the number. Workers start
+       at the first solve that uses them and stay with the gx_solution, idle,
+       until gx_solution_free(). */
+    unsigned threads;
     int release_all;                /* release every joint */
     size_t n_release;               /* or these loads (borrowed names) */
     const char *const *release;
@@ -253,6 +264,7 @@ typedef struct gx_diagnostics {
     double smallest_pivot;            /* smallest Cholesky pivot (diagonal of L) */
     gx_solver_kind solver;            /* dense or structured: what ran */
     int refinement_steps;
+    int threads;                      /* the threads the sweeps over the loads ran on (options.threads) */
 } gx_diagnostics;
 
 typedef struct gx_relative_pole {
@@ -299,6 +311,8 @@ gx_code gx_solve(const gx_system *sys, gx_solution *sol, gx_error *err);
 
 typedef struct gx_limits {
     size_t max_loads;                 /* more loads: too_large; 0 = no limit */
+    unsigned max_threads;             /* options.threads above it ("auto": the CPUs) is lowered to
+                                         it; 0 = 1, every solve on its caller's thread */
 } gx_limits;
 
 /* Decode a request document (request-format.md) and validate it. */

@@ -16,6 +16,30 @@ int gx_is_axes(const double (*e)[3])
     return 1;
 }
 
+/* Where each chunk of loads (par.h) starts among the rows and the held
+   joints, so that the sweeps can lay out and report the chunks in any order:
+   from bytes alone (rows_of), 5 MB at 10⁶ loads. */
+static void chunk_starts(gx_layout *L, const struct gx_system *sys)
+{
+    size_t n = sys->n, nc = gx_chunks(n), rows = 0, held = 0;
+    const unsigned char *ro = sys->rows_of;
+    for (size_t c = 0; c < nc; c++) {
+        L->chunk_row[c] = rows;
+        L->chunk_held[c] = held;
+        size_t e = (c + 1) * GX_CHUNK < n ? (c + 1) * GX_CHUNK : n;
+        unsigned r = 0, h = 0;
+        for (size_t i = c * GX_CHUNK; i < e; i++) {
+            unsigned k = ro[i], hi = L->held[i];
+            h += hi;
+            r += hi * (k & 7u) + L->stick_v[i] * (k >> 3 & 3u) + L->stick_w[i] * (k >> 5);
+        }
+        rows += r;
+        held += h;
+    }
+    L->chunk_row[nc] = rows;
+    L->chunk_held[nc] = held;
+}
+
 /* Which joints are held and which friction channels stick: a layout's marks. */
 void gx_layout_marks(gx_layout *L, const struct gx_system *sys, const unsigned char *held,
                      const unsigned char *stick_v, const unsigned char *stick_w)
@@ -28,21 +52,29 @@ void gx_layout_marks(gx_layout *L, const struct gx_system *sys, const unsigned c
     if (stick_w) for (size_t i = 0; i < n; i++) L->stick_w[i] = L->held[i] && stick_w[i];
     else memset(L->stick_w, 0, n);
     L->n_loads = n;
+    chunk_starts(L, sys);
 }
 
 /* Load i's rows from row r on, by its marks; returns the next free row. The
-   structured factor calls it as it goes, so the layout costs no sweep of its own. */
-size_t gx_layout_load(gx_layout *L, const struct gx_system *sys, size_t i, size_t r)
+   structured factor calls it as it goes, so the layout costs no sweep of its
+   own. Rows from end on belong to loads laid out elsewhere (another chunk). */
+size_t gx_layout_load(gx_layout *L, const struct gx_system *sys, size_t i, size_t r, size_t end)
 {
     const gx_load *ld = &sys->loads[i];
     L->off[i] = r;
     if (!L->held[i]) { L->ntr[i] = L->nro[i] = L->ax[i] = 0; return r; }
     if (!ld->dual && !L->stick_v[i] && !L->stick_w[i]) {
         /* the common case, without loops: both bases whole, Bw's over Bv's
-           unused rows (the rows have three to spare: gx_work_reserve) */
+           unused rows, and past the load's own rows (the rows have three to
+           spare: gx_work_reserve) where the next load's come after */
         int nt = ld->nv, nr = ld->nw;
-        memcpy(L->e[r], ld->Bv, sizeof ld->Bv);
-        memcpy(L->e[r + (size_t)nt], ld->Bw, sizeof ld->Bw);
+        if (r + (size_t)nt + 3 <= end) {
+            memcpy(L->e[r], ld->Bv, sizeof ld->Bv);
+            memcpy(L->e[r + (size_t)nt], ld->Bw, sizeof ld->Bw);
+        } else {
+            memcpy(L->e[r], ld->Bv, (size_t)nt * sizeof L->e[0]);
+            memcpy(L->e[r + (size_t)nt], ld->Bw, (size_t)nr * sizeof L->e[0]);
+        }
         L->ntr[i] = (unsigned char)nt;
         L->nro[i] = (unsigned char)nr;
         L->ax[i] = (unsigned char)(((nt == 3 && (ld->axes & GX_AX_V)) ? GX_AX_V : 0) |
@@ -79,7 +111,7 @@ size_t gx_layout_load(gx_layout *L, const struct gx_system *sys, size_t i, size_
 size_t gx_layout_rows(gx_layout *L, const struct gx_system *sys)
 {
     size_t r = 0;
-    for (size_t i = 0; i < sys->n; i++) r = gx_layout_load(L, sys, i, r);
+    for (size_t i = 0; i < sys->n; i++) r = gx_layout_load(L, sys, i, r, (size_t)-1);
     return L->n_rows = r;
 }
 
@@ -139,15 +171,32 @@ void gx_rhs_rows(const struct gx_system *sys, const gx_layout *L, const double *
 
 /* r = b − Ax = −(J q̈ + c) at q̈ from x, and the sums the diagnostics and the
    refinement test need, in one sweep. */
+typedef struct resid_job {
+    const struct gx_system *sys;
+    const gx_layout *L;
+    const double *q, *x, *b;
+    double *r;
+} resid_job;
+
+static void resid_chunk(void *ctx, size_t c, size_t i0, size_t i1)
+{
+    const resid_job *j = ctx;
+    gx_resid z = {0, 0, 0, 0, 0, 0};
+    for (size_t i = i0; i < i1; i++) {
+        gx_prefetch_load_rows(j->sys, j->L, i, GX_LOAD_LINE(cw));
+        int n = lay_rows(j->L, i);
+        if (n) gx_resid_load(j->sys, j->L, i, n, j->q, j->x, j->b, j->r, &z);
+    }
+    *(gx_resid *)gx_part(j->L->par, c) = z;
+}
+
 void gx_residual(const struct gx_system *sys, const gx_layout *L, const double *q, const double *x,
                  const double *b, double *r, gx_resid *st)
 {
+    resid_job j = {sys, L, q, x, b, r};
+    gx_par_run(L->par, sys->n, resid_chunk, &j);
     gx_resid z = {0, 0, 0, 0, 0, 0};
-    for (size_t i = 0; i < sys->n; i++) {
-        gx_prefetch_load_rows(sys, L, i, GX_LOAD_LINE(cw));
-        int n = lay_rows(L, i);
-        if (n) gx_resid_load(sys, L, i, n, q, x, b, r, &z);
-    }
+    for (size_t c = 0; c < gx_chunks(sys->n); c++) gx_resid_add(&z, gx_part(L->par, c));
     *st = z;
 }
 

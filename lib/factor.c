@@ -365,7 +365,7 @@ typedef struct pending {
 /* The first half: 𝓜_p articulated into P_i (in F->P) through the joint's free
    directions, V their rank-k factor. */
 static int articulate_load(gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i, int n,
-                           pending *c, gx_error *err)
+                           pending *c)
 {
     const gx_load *ld = &sys->loads[i];
     /* formed in place: a copy from the stack would read back in 16-byte
@@ -380,13 +380,7 @@ static int articulate_load(gx_factor *F, const struct gx_system *sys, const gx_l
         pole_inertia(ld, M);
         bad = articulate(ld, ft, fr, M, c->V);
     }
-    if (bad) {
-        char p[64];
-        snprintf(p, sizeof p, "/loads/%zu/joint", i);
-        gx_fail(err, GX_ILL_CONDITIONED, p,
-                "the joint block of load %zu cannot be factored in double precision (free direction %d)", i, bad);
-        return -1;
-    }
+    if (bad) return bad;
     c->i = i;
     c->n = n;
     c->ft = ft;
@@ -437,6 +431,109 @@ static GX_ALWAYS_INLINE void finish_load(gx_factor *F, const struct gx_system *s
     gx_ps_next(&fs->ks);
 }
 
+/* One chunk's share of the factor pass (factor_part), and the first load
+   whose block failed, if one did (bad its free direction). */
+typedef struct factor_part {
+    double s[6], r0max, anorm, dinv;
+    double ks[NTRI], rs[10], ts[6];
+    size_t dinv_load, bad_load;
+    int bad;
+} factor_part;
+_Static_assert(sizeof(factor_part) <= GX_PART_BYTES, "a chunk's slot holds its sums");
+
+typedef struct factor_job {
+    gx_factor *F;
+    const struct gx_system *sys;
+    gx_layout *L;
+    double *b;
+} factor_job;
+
+/* The loads [i0, i1) of chunk c: their rows laid out from the chunk's first
+   (gx_layout_marks found it), P_i, and their sums. Software-pipelined: load
+   i's articulation, whose pivots are a chain of square roots and divisions,
+   is issued before load i−1's sums, which then do not wait on it. */
+static void factor_chunk(void *ctx, size_t c, size_t i0, size_t i1)
+{
+    const factor_job *j = ctx;
+    gx_factor *F = j->F;
+    const struct gx_system *sys = j->sys;
+    gx_layout *L = j->L;
+    factor_part *out = gx_part(L->par, c);
+    factor_sums fs;   /* no initialiser: it would clear the partial sums' levels (41 KB) too */
+    for (int k = 0; k < 6; k++) fs.s[k] = 0.0;
+    fs.r0max = 1.0;
+    fs.anorm = fs.dinv = 0.0;
+    fs.dinv_load = 0;
+    gx_ps_init(&fs.ks, NTRI);
+    gx_ps_init(&fs.ts, 6);
+    gx_ps_init(&fs.rs, 10);
+    out->bad = 0;
+    pending pd[2];
+    int cur = 0, have = 0;
+    size_t next = L->chunk_row[c], end = L->chunk_row[c + 1];
+    for (size_t i = i0; i < i1; i++) {
+        gx_prefetch_load(sys, i, GX_LOAD_LINE(Bw));
+        next = gx_layout_load(L, sys, i, next, end);
+        int n = lay_rows(L, i);
+        if (!n) continue;
+        int bad = articulate_load(F, sys, L, i, n, &pd[cur]);
+        if (bad) {
+            out->bad = bad;
+            out->bad_load = i;
+            return;
+        }
+        if (have) finish_load(F, sys, L, &pd[cur ^ 1], j->b, &fs);
+        have = 1;
+        cur ^= 1;
+    }
+    if (have) finish_load(F, sys, L, &pd[cur ^ 1], j->b, &fs);
+    for (int k = 0; k < 6; k++) out->s[k] = fs.s[k];
+    out->r0max = fs.r0max;
+    out->anorm = fs.anorm;
+    out->dinv = fs.dinv;
+    out->dinv_load = fs.dinv_load;
+    gx_ps_total(&fs.ks, out->ks);
+    gx_ps_total(&fs.rs, out->rs);
+    gx_ps_total(&fs.ts, out->ts);
+}
+
+/* The chunks' sums in their order: the bounds as one pass takes them (the
+   first load of the largest trace), K and t pairwise (gx_cs_sum). */
+static int factor_merge(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *s, double *anorm,
+                        double *r0max, double *tri, double *rigid, gx_error *err)
+{
+    size_t nc = gx_chunks(sys->n);
+    const gx_par *par = L->par;
+    for (size_t c = 0; c < nc; c++) {
+        const factor_part *p = gx_part(par, c);
+        if (!p->bad) continue;
+        char ptr[64];
+        snprintf(ptr, sizeof ptr, "/loads/%zu/joint", p->bad_load);
+        gx_fail(err, GX_ILL_CONDITIONED, ptr,
+                "the joint block of load %zu cannot be factored in double precision (free direction %d)",
+                p->bad_load, p->bad);
+        return -1;
+    }
+    double dinv = 0.0;
+    size_t dl = 0;
+    *anorm = 0.0;
+    *r0max = 1.0;
+    for (int k = 0; k < 6; k++) s[k] = 0.0;
+    for (size_t c = 0; c < nc; c++) {
+        const factor_part *p = gx_part(par, c);
+        for (int k = 0; k < 6; k++) s[k] += p->s[k];
+        if (p->anorm > *anorm) *anorm = p->anorm;
+        if (p->r0max > *r0max) *r0max = p->r0max;
+        if (p->dinv > dinv) { dinv = p->dinv; dl = p->dinv_load; }
+    }
+    F->dinv_bound = dinv;
+    F->dinv_load = dl;
+    gx_cs_sum(par, nc, offsetof(factor_part, ks), NTRI, tri);
+    gx_cs_sum(par, nc, offsetof(factor_part, rs), 10, rigid);
+    gx_cs_sum(par, nc, offsetof(factor_part, ts), 6, F->u0);
+    return 0;
+}
+
 /* One sweep: the layout's rows (its marks are set), P_i, K, the bounds of the
    condition estimate and, when b is given, the right-hand side without
    friction (the first solve of a layout). */
@@ -448,43 +545,18 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
         gx_fail(err, GX_INTERNAL, "", "out of memory");
         return -1;
     }
+    factor_job job = {F, sys, L, b};
+    gx_par_run(L->par, sys->n, factor_chunk, &job);
     /* ‖A‖₁ ≤ max_j Σ_k |D_jk| + s·m: row j of H𝓜₀⁻¹Hᵀ sums to at most s·|𝓜₀⁻¹h_j|,
        s = Σ_k |h_k| from this pass and m bounding |𝓜₀⁻¹h_j| elementwise: |h_j| ≤ 1
        in its linear part and ≤ max(1, |r0|) in its angular part */
-    factor_sums fs;   /* no initialiser: it would clear the partial sums' levels (41 KB) too */
-    for (int k = 0; k < 6; k++) fs.s[k] = 0.0;
-    fs.r0max = 1.0;
-    fs.anorm = fs.dinv = 0.0;
-    fs.dinv_load = 0;
-    gx_ps_init(&fs.ks, NTRI);
-    gx_ps_init(&fs.ts, 6);
-    gx_ps_init(&fs.rs, 10);
-    /* software-pipelined: load i's articulation, whose pivots are a chain of
-       square roots and divisions, is issued before load i−1's sums, which
-       then do not wait on it */
-    pending pd[2];
-    int cur = 0, have = 0;
-    size_t next = 0;
-    for (size_t i = 0; i < sys->n; i++) {
-        gx_prefetch_load(sys, i, GX_LOAD_LINE(Bw));
-        next = gx_layout_load(L, sys, i, next);
-        int n = lay_rows(L, i);
-        if (!n) continue;
-        if (articulate_load(F, sys, L, i, n, &pd[cur], err)) return -1;
-        if (have) finish_load(F, sys, L, &pd[cur ^ 1], b, &fs);
-        have = 1;
-        cur ^= 1;
-    }
-    if (have) finish_load(F, sys, L, &pd[cur ^ 1], b, &fs);
-    double *s = fs.s, anorm = fs.anorm, dinv = fs.dinv, r0max = fs.r0max;
+    double s[6], anorm, r0max, rigid[10], tri[NTRI];
+    if (factor_merge(F, sys, L, s, &anorm, &r0max, tri, rigid, err)) return -1;
+    size_t next = L->chunk_row[gx_chunks(sys->n)];
     L->n_rows = next;
     F->n = next;
-    double rigid[10], tri[NTRI];
-    gx_ps_total(&fs.ks, tri);
     unpack_tri(tri, F->K);
-    gx_ps_total(&fs.rs, rigid);
     rigid_into(F->K, rigid);
-    gx_ps_total(&fs.ts, F->u0);
     for (int k = 0; k < 3; k++) F->K[7 * k] += sys->m0;
     for (int a = 0; a < 3; a++)
         for (int c = 0; c < 3; c++) F->K[6 * (3 + a) + 3 + c] += sys->I0[3 * a + c];
@@ -499,10 +571,8 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
         anorm += s[3 + k] * r0max * v3_norm(sys->invI0 + 3 * k);
     }
     F->anorm = anorm;
-    F->dinv_bound = dinv;
-    F->dinv_load = fs.dinv_load;
     /* A ⪰ D, so every Cholesky pivot of A is at least √λ_min(D) ≥ 1/√max trace(D_i⁻¹) */
-    F->min_pivot = dinv > 0 ? 1.0 / sqrt(dinv) : 0.0;
+    F->min_pivot = F->dinv_bound > 0 ? 1.0 / sqrt(F->dinv_bound) : 0.0;
     return 0;
 }
 
@@ -583,25 +653,47 @@ static inline double probe_load(const gx_factor *F, const struct gx_system *sys,
     return s;
 }
 
-/* x_i = Ẽ_i (base_i + P_i Ψ_i u − N_i p̂_i) (add: x_i += that; N_i p̂_i only on
-   loads with friction, when N is given), and what follows from x in the same sweep:
-   every joint's R, M (xs), the accelerations q̈ unless q is NULL (a friction
-   iteration needs only the joints), and with dz the least constraint min ΔZ
-   as gx_min_delta_z has it (the history's, at no sweep of its own), and
-   with p0 (q̈ given) a refinement step's first sweep on the rows' residual at
-   the carrier's acceleration p0, into pgs and tspec (gx_structured_back). */
+/* One chunk's sums of a back sweep. */
+typedef struct back_part {
+    double d2, x2, p1, z, z0f[6], f0[6], ts[6];
+} back_part;
+_Static_assert(sizeof(back_part) <= GX_PART_BYTES, "a chunk's slot holds its sums");
+
+/* A back sweep's arguments (back_sweep), shared by its chunks. */
+typedef struct back_job {
+    const gx_factor *F;
+    const struct gx_system *sys;
+    const gx_layout *L;
+    const double *Pf, *Qf, *base, *N, *ph, *u;
+    double *x, *q, *xs;
+    int dz;
+    const probe_col *pc;
+    const double *p0;
+    double *pgs;
+} back_job;
+
+/* Loads [i0, i1): x_i = Ẽ_i (base_i + P_i Ψ_i u − N_i p̂_i) (add: x_i += that,
+   with ‖dx‖², ‖x‖²; N_i p̂_i only on loads with friction, when N is given),
+   and what follows from x in the same sweep: every joint's R, M (xs), the
+   accelerations q̈ unless q is NULL (a friction iteration needs only the
+   joints; the carrier's waits for back_finish), and with dz the least
+   constraint min ΔZ as gx_min_delta_z has it (the history's, at no sweep of
+   its own), and with p0 (q̈ given) a refinement step's first sweep on the
+   rows' residual at the carrier's acceleration p0, into pgs and the part's
+   ts (gx_structured_back). Inlined into one function per use, whose
+   constant arguments prune it. */
 static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx_layout *L,
                                         const double *Pf, const double *Qf, const double *base, const double *N,
                                         const double *ph, const double *u, int add, double *x, double *q,
-                                        double *xs, double *dz, double *dd, double *xx, const probe_col *pc,
-                                        double *pn, const double *p0, double *pgs, double *tspec)
+                                        double *xs, int dz, const probe_col *pc, const double *p0, double *pgs,
+                                        size_t i0, size_t i1, back_part *out)
 {
     double d2 = 0, x2 = 0, p1 = 0;
-    double f0[6], z0f[6] = {0, 0, 0, 0, 0, 0}, z = 0;
+    double z0f[6] = {0, 0, 0, 0, 0, 0}, z = 0;
     gx_psum fs, ts;
     gx_ps_init(&fs, 6);
     if (p0) gx_ps_init(&ts, 6);
-    for (size_t i = 0; i < sys->n; i++) {
+    for (size_t i = i0; i < i1; i++) {
         gx_prefetch_load_rows(sys, L, i, p0 ? GX_LOAD_LINE(cw) : GX_LOAD_LINE(a_ang));
         const gx_load *ld = &sys->loads[i];
         int n = lay_rows(L, i);
@@ -641,35 +733,92 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
             gx_ps_next(&ts);
         }
     }
-    if (dz) *dz = z + gx_carrier_delta_z(sys, z0f);
-    if (dd) *dd = d2;
-    if (xx) *xx = x2;
-    if (pn) *pn = p1;
-    if (p0) gx_ps_total(&ts, tspec);
-    if (!q) return;
-    gx_ps_total(&fs, f0);
-    gx_carrier_acc(sys, f0, q);
+    out->d2 = d2;
+    out->x2 = x2;
+    out->p1 = p1;
+    out->z = z;
+    for (int k = 0; k < 6; k++) out->z0f[k] = z0f[k];
+    if (p0) gx_ps_total(&ts, out->ts);
+    if (q) gx_ps_total(&fs, out->f0);
 }
 
-/* gx_structured_back with spec: a function of its own, as GCC's inlining
-   budget is per function, and four sweeps in one left the kernels (pmv,
-   gx_wrench) out of line in all of them. */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
-static void back_spec(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                      const double *Qf, double *x, double *q, double *xs, double *dz, const probe_col *pc)
+#define BACK_PART(j, c) ((back_part *)gx_part((j)->L->par, (c)))
+
+/* The back sweeps, one function each (GCC's inlining budget is per
+   function: with several in one it left pmv and gx_wrench out of line). */
+static void back_spec_probe(void *ctx, size_t c, size_t i0, size_t i1)
 {
-    double p0[6];
-    for (int k = 0; k < 6; k++) p0[k] = sys->a0[k] + F->u0[k];
-    if (pc)
-        back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz, NULL, NULL, pc, &F->probe, p0, F->pg,
-                   F->tspec);
-    else
-        back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz, NULL, NULL, NULL, NULL, p0, F->pg,
-                   F->tspec);
-    for (int k = 0; k < 6; k++) F->dspec[k] = q[k] - p0[k];
-    F->spec = GX_SPEC_BACK;
+    const back_job *j = ctx;
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, j->dz, j->pc,
+               j->p0, j->pgs, i0, i1, BACK_PART(j, c));
+}
+static void back_spec(void *ctx, size_t c, size_t i0, size_t i1)
+{
+    const back_job *j = ctx;
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, j->dz, NULL,
+               j->p0, j->pgs, i0, i1, BACK_PART(j, c));
+}
+static void back_probe(void *ctx, size_t c, size_t i0, size_t i1)
+{
+    const back_job *j = ctx;
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, j->dz, j->pc,
+               NULL, NULL, i0, i1, BACK_PART(j, c));
+}
+static void back_plain(void *ctx, size_t c, size_t i0, size_t i1)
+{
+    const back_job *j = ctx;
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, j->dz, NULL, NULL,
+               NULL, i0, i1, BACK_PART(j, c));
+}
+static void back_friction(void *ctx, size_t c, size_t i0, size_t i1)
+{
+    const back_job *j = ctx;
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, j->N, j->ph, j->u, 0, j->x, j->q, j->xs, j->dz, NULL,
+               NULL, NULL, i0, i1, BACK_PART(j, c));
+}
+/* a friction iteration's: no q̈ */
+static void back_iterate(void *ctx, size_t c, size_t i0, size_t i1)
+{
+    const back_job *j = ctx;
+    back_sweep(j->F, j->sys, j->L, NULL, NULL, j->base, j->N, j->ph, j->u, 0, j->x, NULL, j->xs, j->dz, NULL, NULL,
+               NULL, i0, i1, BACK_PART(j, c));
+}
+static void back_add(void *ctx, size_t c, size_t i0, size_t i1)
+{
+    const back_job *j = ctx;
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 1, j->x, j->q, j->xs, 0, NULL, NULL, NULL,
+               i0, i1, BACK_PART(j, c));
+}
+
+/* Sums over the chunks of a back sweep run by fn, in their order; the
+   carrier's q̈ once the loads' reactions are summed. */
+typedef struct back_sums {
+    double dd, xx, probe, dz, tspec[6];
+} back_sums;
+
+static void back_run(const back_job *j, gx_chunk_fn fn, back_sums *out)
+{
+    const struct gx_system *sys = j->sys;
+    size_t nc = gx_chunks(sys->n);
+    gx_par_run(j->L->par, sys->n, fn, (void *)j);
+    double d2 = 0, x2 = 0, p1 = 0, z = 0, z0f[6] = {0, 0, 0, 0, 0, 0};
+    for (size_t c = 0; c < nc; c++) {
+        const back_part *p = BACK_PART(j, c);
+        d2 += p->d2;
+        x2 += p->x2;
+        p1 += p->p1;
+        z += p->z;
+        for (int k = 0; k < 6; k++) z0f[k] += p->z0f[k];
+    }
+    out->dd = d2;
+    out->xx = x2;
+    out->probe = p1;
+    out->dz = j->dz ? z + gx_carrier_delta_z(sys, z0f) : 0.0;
+    if (j->p0) gx_cs_sum(j->L->par, nc, offsetof(back_part, ts), 6, out->tspec);
+    if (!j->q) return;
+    double f0[6];
+    gx_cs_sum(j->L->par, nc, offsetof(back_part, f0), 6, f0);
+    gx_carrier_acc(sys, f0, j->q);
 }
 
 /* The back pass of the solution without friction (min ΔZ too with dz). With
@@ -686,13 +835,18 @@ void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layo
     probe_col pc;
     int have_pc = probe && probe_setup(F, sys, L, &pc);
     if (have_pc) F->have_probe = 1;
-    if (spec) back_spec(F, sys, L, Pf, Qf, x, q, xs, dz, have_pc ? &pc : NULL);
-    else if (have_pc)
-        back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz, NULL, NULL, &pc, &F->probe, NULL, NULL,
-                   NULL);
-    else
-        back_sweep(F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, 0, x, q, xs, dz, NULL, NULL, NULL, NULL, NULL, NULL,
-                   NULL);
+    double p0[6];
+    for (int k = 0; k < 6; k++) p0[k] = sys->a0[k] + F->u0[k];
+    back_job j = {F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, x, q, xs, dz != NULL, have_pc ? &pc : NULL,
+                  spec ? p0 : NULL, spec ? F->pg : NULL};
+    back_sums r;
+    back_run(&j, spec ? (have_pc ? back_spec_probe : back_spec) : (have_pc ? back_probe : back_plain), &r);
+    if (dz) *dz = r.dz;
+    if (have_pc) F->probe = r.probe;
+    if (!spec) return;
+    memcpy(F->tspec, r.tspec, sizeof F->tspec);
+    for (int k = 0; k < 6; k++) F->dspec[k] = q[k] - p0[k];
+    F->spec = GX_SPEC_BACK;
 }
 
 /* The solve at friction, from the ideal right-hand side the factor pass
@@ -757,26 +911,74 @@ void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_
     gx_ps_total(&us, u);
     for (int k = 0; k < 6; k++) u[k] += F->u0[k];
     /* an iteration's sweep (no q̈) compiled apart from the round's last */
-    if (q) back_sweep(F, sys, L, Pf, Qf, F->pb, N, ph, u, 0, x, q, xs, dz, NULL, NULL, NULL, NULL, NULL, NULL, NULL);
-    else back_sweep(F, sys, L, NULL, NULL, F->pb, N, ph, u, 0, x, NULL, xs, dz, NULL, NULL, NULL, NULL, NULL, NULL,
-                    NULL);
+    back_job j = {F, sys, L, Pf, Qf, F->pb, N, ph, u, x, q, xs, dz != NULL, NULL, NULL, NULL};
+    back_sums r;
+    back_run(&j, q ? back_friction : back_iterate, &r);
+    if (dz) *dz = r.dz;
+}
+
+/* One chunk of a first sweep (forward_sweep, gx_structured_residual): its
+   share of t, and of the residual's sums. */
+typedef struct fwd_part {
+    double ts[6];
+    gx_resid z;
+} fwd_part;
+_Static_assert(sizeof(fwd_part) <= GX_PART_BYTES, "a chunk's slot holds its sums");
+
+typedef struct fwd_job {
+    gx_factor *F;
+    const struct gx_system *sys;
+    const gx_layout *L;
+    const double *y, *q, *x, *b;
+    double *r;
+} fwd_job;
+
+/* P_i β_i into F->pg, and the chunk's t, for the rows y. */
+static void forward_chunk(void *ctx, size_t c, size_t i0, size_t i1)
+{
+    const fwd_job *j = ctx;
+    const gx_layout *L = j->L;
+    gx_psum ts;
+    gx_ps_init(&ts, 6);
+    for (size_t i = i0; i < i1; i++) {
+        gx_prefetch_load_rows(j->sys, L, i, GX_LOAD_LINE(dual));
+        int n = lay_rows(L, i);
+        if (!n) continue;
+        forward_load(j->F, j->sys, L, i, n, j->y + L->off[i], j->F->pg + 6 * i, ts.cur);
+        gx_ps_next(&ts);
+    }
+    gx_ps_total(&ts, ((fwd_part *)gx_part(L->par, c))->ts);
+}
+
+/* The same on the residual r it forms, with the residual's sums. */
+static void residual_chunk(void *ctx, size_t c, size_t i0, size_t i1)
+{
+    const fwd_job *j = ctx;
+    const gx_layout *L = j->L;
+    fwd_part *out = gx_part(L->par, c);
+    gx_resid z = {0, 0, 0, 0, 0, 0};
+    gx_psum ts;
+    gx_ps_init(&ts, 6);
+    for (size_t i = i0; i < i1; i++) {
+        gx_prefetch_load_rows(j->sys, L, i, GX_LOAD_LINE(cw));
+        int n = lay_rows(L, i);
+        if (!n) continue;
+        gx_resid_load(j->sys, L, i, n, j->q, j->x, j->b, j->r, &z);
+        forward_load(j->F, j->sys, L, i, n, j->r + L->off[i], j->F->pg + 6 * i, ts.cur);
+        gx_ps_next(&ts);
+    }
+    gx_ps_total(&ts, out->ts);
+    out->z = z;
 }
 
 /* The first sweep of a solve for any right-hand side y (rows): P_i β_i into
    F->pg, and the carrier's t (K⁻¹ not yet applied). */
 static void forward_sweep(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *y, double *t)
 {
-    gx_psum ts;
-    gx_ps_init(&ts, 6);
     F->spec = GX_SPEC_NONE;
-    for (size_t i = 0; i < sys->n; i++) {
-        gx_prefetch_load_rows(sys, L, i, GX_LOAD_LINE(dual));
-        int n = lay_rows(L, i);
-        if (!n) continue;
-        forward_load(F, sys, L, i, n, y + L->off[i], F->pg + 6 * i, ts.cur);
-        gx_ps_next(&ts);
-    }
-    gx_ps_total(&ts, t);
+    fwd_job j = {F, sys, L, y, NULL, NULL, NULL, NULL};
+    gx_par_run(L->par, sys->n, forward_chunk, &j);
+    gx_cs_sum(L->par, gx_chunks(sys->n), offsetof(fwd_part, ts), 6, t);
 }
 
 /* gx_residual, and in the same sweep forward_sweep on the r it forms, for the
@@ -786,18 +988,12 @@ static void forward_sweep(gx_factor *F, const struct gx_system *sys, const gx_la
 void gx_structured_residual(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *q,
                             const double *x, const double *b, double *r, gx_resid *st)
 {
+    fwd_job j = {F, sys, L, NULL, q, x, b, r};
+    gx_par_run(L->par, sys->n, residual_chunk, &j);
+    size_t nc = gx_chunks(sys->n);
+    gx_cs_sum(L->par, nc, offsetof(fwd_part, ts), 6, F->tspec);
     gx_resid z = {0, 0, 0, 0, 0, 0};
-    gx_psum ts;
-    gx_ps_init(&ts, 6);
-    for (size_t i = 0; i < sys->n; i++) {
-        gx_prefetch_load_rows(sys, L, i, GX_LOAD_LINE(cw));
-        int n = lay_rows(L, i);
-        if (!n) continue;
-        gx_resid_load(sys, L, i, n, q, x, b, r, &z);
-        forward_load(F, sys, L, i, n, r + L->off[i], F->pg + 6 * i, ts.cur);
-        gx_ps_next(&ts);
-    }
-    gx_ps_total(&ts, F->tspec);
+    for (size_t c = 0; c < nc; c++) gx_resid_add(&z, &((const fwd_part *)gx_part(L->par, c))->z);
     F->spec = GX_SPEC_RESID;
     *st = z;
 }
@@ -830,7 +1026,11 @@ void gx_structured_refine(gx_factor *F, const struct gx_system *sys, const gx_la
     F->spec = GX_SPEC_NONE;
     carrier_solve(F, u);
     for (int k = 0; k < 6; k++) u[k] += d[k];
-    back_sweep(F, sys, L, Pf, Qf, F->pg, NULL, NULL, u, 1, x, q, xs, NULL, dd, xx, NULL, NULL, NULL, NULL, NULL);
+    back_job j = {F, sys, L, Pf, Qf, F->pg, NULL, NULL, u, x, q, xs, 0, NULL, NULL, NULL};
+    back_sums sums;
+    back_run(&j, back_add, &sums);
+    *dd = sums.dd;
+    *xx = sums.xx;
 }
 
 /* x ← A⁻¹ x for any right-hand side in x (Hager's condition estimate). */
@@ -918,15 +1118,21 @@ static size_t argmax_abs(const double *x, size_t n)
    sweep has one load's term only, so the solve is the second sweep alone
    (10⁶ loads: one sweep, where Hager took three solves, six sweeps, to reach
    the bound). gx_structured_back finds the same number, summed in the same
-   order, where it knows in time that it will be asked for. */
+   order (by chunks, as its sweep), where it knows in time that it will be
+   asked for. */
 static double unit_probe(const gx_factor *F, const struct gx_system *sys, const gx_layout *L)
 {
     probe_col pc;
     if (!probe_setup(F, sys, L, &pc)) return 0.0;
     double s = 0;
-    for (size_t l = 0; l < sys->n; l++) {
-        int nl = lay_rows(L, l);
-        if (nl) s = probe_load(F, sys, L, &pc, l, nl, s);
+    for (size_t c = 0; c < gx_chunks(sys->n); c++) {
+        double sc = 0;
+        size_t e = (c + 1) * GX_CHUNK < sys->n ? (c + 1) * GX_CHUNK : sys->n;
+        for (size_t l = c * GX_CHUNK; l < e; l++) {
+            int nl = lay_rows(L, l);
+            if (nl) sc = probe_load(F, sys, L, &pc, l, nl, sc);
+        }
+        s += sc;
     }
     return s;
 }

@@ -4,6 +4,7 @@
 #define GX_INTERNAL_H
 
 #include "gaussrx.h"
+#include "par.h"
 #include <float.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -62,6 +63,7 @@ struct gx_system {
     size_t max_rows;            /* rows a configuration can have: those, and the free
                                    directions of each friction channel that may stick */
     size_t prefetch_n;          /* n where the sweeps prefetch (gx_prefetch_load), else 0 */
+    unsigned char *rows_of;     /* per load: nv + nw | nfv << 3 | nfw << 5 (gx_layout_marks) */
 };
 
 /* Past the caches a sweep waits on each load's lines: the loads lie 13 lines
@@ -118,6 +120,9 @@ typedef struct gx_layout {
     unsigned char *ax;          /* GX_AX_V, GX_AX_W: that group is exactly the carrier's axes */
     double (*e)[3];             /* row directions */
     double (*ed)[3];            /* their dual basis, per joint group; only for loads with ld->dual */
+    size_t *chunk_row;          /* per chunk (par.h), and one past the last: its first row */
+    size_t *chunk_held;         /* the same: the held joints before it */
+    gx_par *par;                /* the work's: the threads its sweeps run on */
 } gx_layout;
 
 enum { GX_AX_V = 1, GX_AX_W = 2 };
@@ -183,6 +188,7 @@ enum {
    Accelerations q are 6 per body, body 0 the carrier, carrier coordinates. */
 struct gx_work {
     size_t cap;                 /* loads the arrays are sized for */
+    gx_par par;
     size_t cap_rows, cap_fric;  /* rows; loads of the friction arrays */
     size_t cap_ed;              /* rows of lay.ed */
     int fric;                   /* this system has friction: Pf.. are there */
@@ -247,7 +253,7 @@ int gx_sym_eig3(const double *A, double *ev);   /* eigenvalues ascending */
 int gx_is_axes(const double (*e)[3]);
 void gx_layout_marks(gx_layout *L, const struct gx_system *sys, const unsigned char *held,
                      const unsigned char *stick_v, const unsigned char *stick_w);
-size_t gx_layout_load(gx_layout *L, const struct gx_system *sys, size_t i, size_t r);
+size_t gx_layout_load(gx_layout *L, const struct gx_system *sys, size_t i, size_t r, size_t end);
 size_t gx_layout_rows(gx_layout *L, const struct gx_system *sys);
 void gx_apply(const struct gx_system *sys, const gx_layout *L, const double *x, const double *Pf,
               const double *Qf, double *q, double *xs);

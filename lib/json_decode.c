@@ -416,9 +416,28 @@ static int get_release(dec *d, const jp_value *v, gx_options *o, const char ***n
     return 0;
 }
 
-static int get_options(dec *d, const jp_value *v, gx_options *o, const char ***names)
+/* options.threads: 1 to GX_THREADS_MAX, or "auto" (the CPUs); then no more
+   than the caller allows (gx_limits.max_threads), which a daemon sets. */
+static int get_threads(dec *d, const jp_value *x, const gx_limits *lim, gx_options *o)
 {
-    static const char *const keys[] = {"friction", "solver", "release", "include_matrix", NULL};
+    unsigned t;
+    if (is_string(x)) {
+        if (strcmp(text(x), "auto") != 0) return fail(d, "must be an integer 1 to 64 or \"auto\"");
+        t = gx_cpus();
+    } else {
+        double v = is_number(x) ? number(x) : 0.5;
+        if (!is_number(x) || v != floor(v)) return fail(d, "must be an integer 1 to 64 or \"auto\"");
+        if (v < 1 || v > GX_THREADS_MAX) return fail(d, "must be 1 to 64");
+        t = (unsigned)v;
+    }
+    unsigned most = lim && lim->max_threads ? lim->max_threads : 1;
+    o->threads = t < most ? t : most;
+    return 0;
+}
+
+static int get_options(dec *d, const jp_value *v, const gx_limits *lim, gx_options *o, const char ***names)
+{
+    static const char *const keys[] = {"friction", "solver", "release", "include_matrix", "threads", NULL};
     static const char *const solvers[] = {"auto", "dense", "structured", NULL};
     if (get_object(d, v, keys)) return -1;
     const jp_value *x;
@@ -444,6 +463,11 @@ static int get_options(dec *d, const jp_value *v, gx_options *o, const char ***n
         s = push_key(d, "include_matrix");
         if (!is_boolean(x)) return fail(d, "must be true or false");
         o->include_matrix = is_true(x);
+        pop(d, s);
+    }
+    if ((x = jp_get(v, "threads"))) {
+        s = push_key(d, "threads");
+        if (get_threads(d, x, lim, o)) return -1;
         pop(d, s);
     }
     return 0;
@@ -478,7 +502,7 @@ static int decode_def(dec *d, const jp_value *root, const gx_limits *lim, gx_sys
     if (opt_vec(d, root, "gravity", def->gravity, NULL)) return -1;
     if ((x = jp_get(root, "options"))) {
         s = push_key(d, "options");
-        if (get_options(d, x, &def->options, names)) return -1;
+        if (get_options(d, x, lim, &def->options, names)) return -1;
         pop(d, s);
     }
     return 0;

@@ -359,6 +359,8 @@ static void diagnostics(out *o, const gx_diagnostics *d)
     KSTR(o, "solver", gx_solver_name(d->solver));
     PUT(o, ",");
     KINT(o, "refinement_steps", d->refinement_steps);
+    PUT(o, ",");
+    KINT(o, "threads", d->threads);
     PUT(o, "}");
 }
 

@@ -18,6 +18,7 @@ void gx_options_default(gx_options *opt)
     opt->friction_max_iterations = 100;
     opt->friction_method = GX_FRICTION_ACCELERATED;
     opt->solver = GX_SOLVER_AUTO;
+    opt->threads = 1;
 }
 
 void gx_load_def_init(gx_load_def *load)
@@ -330,9 +331,10 @@ static int alloc_system(struct gx_system *sys, const gx_system_def *def)
     sys->loads = aligned_alloc(_Alignof(gx_load), bytes);
     if (sys->loads) memset(sys->loads, 0, bytes);
     sys->released = calloc(def->n_loads, 1);
+    sys->rows_of = malloc(def->n_loads ? def->n_loads : 1);
     sys->carrier_name = malloc(names);
     gx_advise_huge(sys->loads, def->n_loads * sizeof *sys->loads);
-    return sys->loads && sys->released && sys->carrier_name ? 0 : -1;
+    return sys->loads && sys->released && sys->rows_of && sys->carrier_name ? 0 : -1;
 }
 
 gx_system *gx_system_new(const gx_system_def *def, gx_error *err)
@@ -360,6 +362,7 @@ gx_system *gx_system_new(const gx_system_def *def, gx_error *err)
         sys->any_friction |= ld->has_friction;
         sys->any_dual |= ld->dual;
         size_t held = (size_t)(ld->nv + ld->nw);
+        sys->rows_of[i] = (unsigned char)(held | (unsigned)ld->nfv << 3 | (unsigned)ld->nfw << 5);
         sys->base_rows += held;
         sys->max_rows += held + (ld->has_friction ? (size_t)(ld->nfv + ld->nfw) : 0);
     }
@@ -379,6 +382,7 @@ void gx_system_free(gx_system *sys)
     if (!sys) return;
     free(sys->loads);
     free(sys->released);
+    free(sys->rows_of);
     free(sys->carrier_name);
     free(sys);
 }

@@ -57,6 +57,34 @@ static inline void gx_ps_total(const gx_psum *p, double *out)
             for (int j = 0; j < p->n; j++) out[j] += p->lvl[k][j];
 }
 
+/* A sum over the chunks of a sweep (par.h): each chunk's gx_ps_total, at
+   offset off of its slot, joins a binary counter in the chunks' order as a
+   block joins gx_psum's, the last chunk's taking the place of the block in
+   progress. A chunk of GX_CHUNK loads that each took one gx_ps_next is a
+   whole subtree of gx_psum's, so where every load takes one (the carrier's
+   acceleration, say) the sum is to the bit the one of a single pass over
+   all the loads. Either way it does not depend on the threads. */
+static inline void gx_cs_sum(const gx_par *par, size_t nc, size_t off, int n, double *out)
+{
+    double lvl[GX_PS_LEVELS][36];
+    unsigned long full = 0;
+    for (size_t c = 0; c + 1 < nc; c++) {
+        const double *t = (const double *)((const unsigned char *)gx_part(par, c) + off);
+        double cur[36];
+        for (int j = 0; j < n; j++) cur[j] = t[j];
+        unsigned long b = full++;
+        int k = 0;
+        for (; b & 1; b >>= 1, k++)
+            for (int j = 0; j < n; j++) cur[j] += lvl[k][j];
+        for (int j = 0; j < n; j++) lvl[k][j] = cur[j];
+    }
+    const double *t = (const double *)((const unsigned char *)gx_part(par, nc - 1) + off);
+    for (int j = 0; j < n; j++) out[j] = t[j];
+    for (int k = 0; (full >> k) != 0; k++)
+        if ((full >> k) & 1)
+            for (int j = 0; j < n; j++) out[j] += lvl[k][j];
+}
+
 /* Ψ v */
 static inline void gx_psi(const double *r0, const double *v, double *out)
 {
@@ -218,6 +246,17 @@ static inline void gx_resid_load(const struct gx_system *sys, const gx_layout *L
         z->xx += xk * xk;
         if (fabs(vk) > z->viol) z->viol = fabs(vk);
     }
+}
+
+/* A chunk's residual sums into the sweep's (par.h). */
+static inline void gx_resid_add(gx_resid *z, const gx_resid *c)
+{
+    z->bx += c->bx;
+    z->rx += c->rx;
+    z->rr += c->rr;
+    z->bb += c->bb;
+    z->xx += c->xx;
+    if (c->viol > z->viol) z->viol = c->viol;
 }
 
 /* The carrier's acceleration: a0 + 𝓜_0⁻¹ f0. */

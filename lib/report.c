@@ -186,23 +186,39 @@ static void fill_joint(const struct gx_system *sys, const struct gx_work *w, siz
     gx_joint_friction(sys, w, i, r->friction_force, r->friction_moment);
 }
 
-/* One sweep over the loads for the report: the held joints, the
-   accelerations in own axes, min ΔZ body by body (by_body may be NULL), and
-   the residual where refinement left it to this pass (gx_refine).
-   *acc gets the sum of every number written, so one test says all are finite. */
-static size_t report_pass(const struct gx_system *sys, struct gx_work *w, gx_joint_result *out,
-                          gx_motion *m, double *by_body, double *dz, double *acc)
+/* One chunk's sums of the report pass. */
+typedef struct report_part {
+    double f0[6], total, sum;
+    gx_resid rz;
+} report_part;
+_Static_assert(sizeof(report_part) <= GX_PART_BYTES, "a chunk's slot holds its sums");
+
+typedef struct report_job {
+    const struct gx_system *sys;
+    const struct gx_work *w;
+    gx_joint_result *out;
+    gx_motion *m;
+    double *by_body;
+    int pending;
+} report_job;
+
+/* Loads [i0, i1): the held joints (from the chunk's first, chunk_held),
+   the accelerations in own axes, min ΔZ body by body, the residual where
+   refinement left it to this pass (gx_refine), and the sum of every number
+   written, so that one test says all are finite. */
+static void report_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 {
+    const report_job *jb = ctx;
+    const struct gx_system *sys = jb->sys;
+    const struct gx_work *w = jb->w;
     const double *q = w->q;
+    report_part *p = gx_part(w->lay.par, c);
     double f0[6] = {0, 0, 0, 0, 0, 0}, total = 0, sum = 0;
     gx_resid rz = {0, 0, 0, 0, 0, 0};
-    int pending = w->res_pending;
-    size_t j = 0;
-    v3_set(m->carrier.linear, q);
-    v3_set(m->carrier.angular, q + 3);
-    for (size_t i = 0; i < sys->n; i++) {
+    size_t j = w->lay.chunk_held[c];
+    for (size_t i = i0; i < i1; i++) {
         const gx_load *ld = &sys->loads[i];
-        if (pending) {
+        if (jb->pending) {
             gx_prefetch_load_rows(sys, &w->lay, i, GX_LOAD_LINE(C));
             int n = lay_rows(&w->lay, i);
             if (n) gx_resid_load(sys, &w->lay, i, n, q, w->x, w->b, NULL, &rz);
@@ -210,27 +226,53 @@ static size_t report_pass(const struct gx_system *sys, struct gx_work *w, gx_joi
             gx_prefetch_load(sys, i, GX_LOAD_LINE(C));
         }
         const double *qi = q + 6 * (i + 1);
-        m3_mul_v(m->loads[i].linear, ld->C, qi);
-        m3_mul_v(m->loads[i].angular, ld->C, qi + 3);
+        m3_mul_v(jb->m->loads[i].linear, ld->C, qi);
+        m3_mul_v(jb->m->loads[i].angular, ld->C, qi + 3);
         double W[6];
         double z = gx_load_delta_z(ld, gx_row_wrench(w, i, W), f0);
-        if (by_body) by_body[i + 1] = z;
+        if (jb->by_body) jb->by_body[i + 1] = z;
         total += z;
         sum += qi[0] + qi[1] + qi[2] + qi[3] + qi[4] + qi[5];
         if (!w->lay.held[i]) continue;
-        gx_joint_result *r = &out[j++];
+        gx_joint_result *r = &jb->out[j++];
         fill_joint(sys, w, i, r);
         for (int k = 0; k < 3; k++) sum += r->force[k] + r->moment[k] + r->friction_force[k] + r->friction_moment[k];
+    }
+    for (int k = 0; k < 6; k++) p->f0[k] = f0[k];
+    p->total = total;
+    p->sum = sum;
+    p->rz = rz;
+}
+
+/* One sweep over the loads for the report (by_body may be NULL); *acc gets
+   the sum of every number written. Returns the joints written. */
+static size_t report_pass(const struct gx_system *sys, struct gx_work *w, gx_joint_result *out,
+                          gx_motion *m, double *by_body, double *dz, double *acc)
+{
+    const double *q = w->q;
+    v3_set(m->carrier.linear, q);
+    v3_set(m->carrier.angular, q + 3);
+    report_job jb = {sys, w, out, m, by_body, w->res_pending};
+    gx_par_run(w->lay.par, sys->n, report_chunk, &jb);
+    double f0[6] = {0, 0, 0, 0, 0, 0}, total = 0, sum = 0;
+    gx_resid rz = {0, 0, 0, 0, 0, 0};
+    size_t nc = gx_chunks(sys->n);
+    for (size_t c = 0; c < nc; c++) {
+        const report_part *p = gx_part(w->lay.par, c);
+        for (int k = 0; k < 6; k++) f0[k] += p->f0[k];
+        total += p->total;
+        sum += p->sum;
+        gx_resid_add(&rz, &p->rz);
     }
     double z0 = gx_carrier_delta_z(sys, f0);
     if (by_body) by_body[0] = z0;
     *dz = total + z0;
-    if (pending) {
+    if (jb.pending) {
         w->res = rz;
         w->res_pending = 0;
     }
     *acc = sum + q[0] + q[1] + q[2] + q[3] + q[4] + q[5];
-    return j;
+    return w->lay.chunk_held[nc];
 }
 
 /* S = Σ ½(m V̇² + ω̇ᵀIω̇) + ω̇·(ω × Iω): the energy of accelerations (1.3). */
@@ -272,6 +314,7 @@ static void fill_diagnostics(const struct gx_system *sys, struct gx_work *w, gx_
     d->smallest_pivot = n ? w->fac.min_pivot : 0.0;
     d->solver = w->solver;
     d->refinement_steps = w->refinement_steps;
+    d->threads = (int)gx_par_used(&w->par);
 }
 
 static void fill_friction(const struct gx_system *sys, const struct gx_work *w, const gx_config_result *cr,

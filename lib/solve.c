@@ -232,11 +232,18 @@ const double *gx_row_wrench(const struct gx_work *w, size_t i, double *buf)
 double gx_min_delta_z(const struct gx_system *sys, const struct gx_work *w, double *by_body)
 {
     double f0[6] = {0, 0, 0, 0, 0, 0}, total = 0;
-    for (size_t i = 0; i < sys->n; i++) {
-        double W[6];
-        double z = gx_load_delta_z(&sys->loads[i], gx_row_wrench(w, i, W), f0);
-        if (by_body) by_body[i + 1] = z;
-        total += z;
+    /* by chunks, as the sweeps that sum it too (par.h) */
+    for (size_t c = 0; c < gx_chunks(sys->n); c++) {
+        double fc[6] = {0, 0, 0, 0, 0, 0}, tc = 0;
+        size_t e = (c + 1) * GX_CHUNK < sys->n ? (c + 1) * GX_CHUNK : sys->n;
+        for (size_t i = c * GX_CHUNK; i < e; i++) {
+            double W[6];
+            double z = gx_load_delta_z(&sys->loads[i], gx_row_wrench(w, i, W), fc);
+            if (by_body) by_body[i + 1] = z;
+            tc += z;
+        }
+        for (int k = 0; k < 6; k++) f0[k] += fc[k];
+        total += tc;
     }
     double z0 = gx_carrier_delta_z(sys, f0);
     if (by_body) by_body[0] = z0;

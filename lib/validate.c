@@ -245,6 +245,11 @@ static int check_options(const gx_options *o, gx_error *err)
         gx_fail(err, GX_INVALID_REQUEST, "/options/solver", "unknown solver");
         return -1;
     }
+    if (o->threads > GX_THREADS_MAX && o->threads != GX_THREADS_AUTO) {
+        gx_fail(err, GX_INVALID_REQUEST, "/options/threads", "/options/threads must be 1 to %d or \"auto\"",
+                GX_THREADS_MAX);
+        return -1;
+    }
     if (!o->release_all && o->n_release > 0 && !o->release) {
         gx_fail(err, GX_INVALID_REQUEST, "/options/release", "release names missing");
         return -1;

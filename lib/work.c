@@ -49,7 +49,8 @@ int gx_work_reserve(struct gx_work *w, const struct gx_system *sys)
     if (w->cap < n) {
         if (GROW(L->off, n) || GROW(L->held, n) || GROW(L->stick_v, n) || GROW(L->stick_w, n) ||
             GROW(L->ntr, n) || GROW(L->nro, n) || GROW(L->ax, n) || GROW(w->held, n) || GROW(w->q, q) || GROW(w->xs, 6 * n) ||
-            GROW(w->kind_v, n) || GROW(w->kind_w, n))
+            GROW(w->kind_v, n) || GROW(w->kind_w, n) || GROW(L->chunk_row, gx_chunks(n) + 1) ||
+            GROW(L->chunk_held, gx_chunks(n) + 1) || gx_par_reserve(&w->par, n))
             return -1;
         /* sized by capacity when first needed (below): drop the old size */
         free(w->q_before);
@@ -77,6 +78,8 @@ int gx_work_reserve(struct gx_work *w, const struct gx_system *sys)
         w->cap_fric = m;
     }
     w->fric = sys->any_friction;
+    L->par = &w->par;
+    gx_par_set_threads(&w->par, sys->opt.threads, n);
     return 0;
 }
 
@@ -85,6 +88,8 @@ void gx_work_free(struct gx_work *w)
     if (!w) return;
     gx_layout *L = &w->lay;
     free(L->off); free(L->held); free(L->stick_v); free(L->stick_w); free(L->ntr); free(L->nro); free(L->ax); free(L->e); free(L->ed);
+    free(L->chunk_row); free(L->chunk_held);
+    gx_par_free(&w->par);
     gx_factor_free(&w->fac);
     free(w->held); free(w->x); free(w->b); free(w->r);
     free(w->q); free(w->q_before); free(w->Pf); free(w->Qf); free(w->ph); free(w->uh);

@@ -210,7 +210,7 @@ static void test_malformed_json_has_line_and_column(void **state)
 static void test_more_loads_than_the_limit_is_too_large(void **state)
 {
     (void)state;
-    gx_limits lim = {2};
+    gx_limits lim = {.max_loads = 2};
     gx_error err;
     gx_system *sys = gx_decode(BASE, strlen(BASE), &lim, &err);
     assert_null(sys);

@@ -1,0 +1,194 @@
+/* A pool of worker threads for the sweeps over the loads (par.h). The caller
+   runs chunks too; the workers claim chunks from one counter tagged with the
+   job's generation, so a worker that wakes late for a job already finished
+   claims nothing of the next. Between jobs a worker spins a little before it
+   sleeps: a solve's sweeps follow one another within microseconds. */
+#define _GNU_SOURCE   /* sched_getaffinity, CPU_COUNT */
+#include "par.h"
+
+#include <pthread.h>
+#include <sched.h>
+#include <stdatomic.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define CPU_RELAX() _mm_pause()
+#else
+#define CPU_RELAX() ((void)0)
+#endif
+
+#define SPIN_IDLE 20000     /* pauses a worker spins for the next job (~0.1–0.5 ms) */
+#define CLOSED UINT32_MAX   /* the counter's chunk while a job is being set up */
+
+typedef struct gx_pool {
+    pthread_mutex_t mu;
+    pthread_cond_t go;
+    pthread_t tid[GX_THREADS_MAX];
+    unsigned n;                             /* workers running */
+    atomic_ulong gen;                       /* bumped for each job */
+    atomic_int quit;
+    /* the current job: written while the counter is CLOSED, before gen moves */
+    _Atomic(gx_chunk_fn) fn;
+    _Atomic(void *) ctx;
+    atomic_size_t n_loads, n_chunks;
+    _Alignas(64) atomic_uint_fast64_t next; /* generation << 32 | next chunk */
+    _Alignas(64) atomic_size_t done;        /* chunks finished */
+} gx_pool;
+
+static void chunk_bounds(size_t n, size_t c, size_t *i0, size_t *i1)
+{
+    *i0 = c * GX_CHUNK;
+    *i1 = *i0 + GX_CHUNK < n ? *i0 + GX_CHUNK : n;
+}
+
+/* Claims and runs chunks of generation g until none is left. */
+static void run_chunks(gx_pool *p, uint32_t g, gx_chunk_fn fn, void *ctx, size_t n, size_t nc)
+{
+    uint_fast64_t v = atomic_load_explicit(&p->next, memory_order_acquire);
+    for (;;) {
+        if ((uint32_t)(v >> 32) != g || (v & 0xffffffffu) >= nc) return;
+        if (!atomic_compare_exchange_weak_explicit(&p->next, &v, v + 1, memory_order_acq_rel, memory_order_acquire))
+            continue;
+        size_t c = (size_t)(v & 0xffffffffu), i0, i1;
+        chunk_bounds(n, c, &i0, &i1);
+        fn(ctx, c, i0, i1);
+        atomic_fetch_add_explicit(&p->done, 1, memory_order_release);
+        v = atomic_load_explicit(&p->next, memory_order_acquire);
+    }
+}
+
+static void *worker(void *arg)
+{
+    gx_pool *p = arg;
+    unsigned long seen = atomic_load(&p->gen);
+    for (;;) {
+        unsigned long g = atomic_load_explicit(&p->gen, memory_order_acquire);
+        for (int s = 0; g == seen && s < SPIN_IDLE && !atomic_load_explicit(&p->quit, memory_order_relaxed); s++) {
+            CPU_RELAX();
+            g = atomic_load_explicit(&p->gen, memory_order_acquire);
+        }
+        if (g == seen) {
+            pthread_mutex_lock(&p->mu);
+            while ((g = atomic_load(&p->gen)) == seen && !atomic_load(&p->quit)) pthread_cond_wait(&p->go, &p->mu);
+            pthread_mutex_unlock(&p->mu);
+        }
+        if (atomic_load(&p->quit)) return NULL;
+        seen = g;
+        run_chunks(p, (uint32_t)g, atomic_load(&p->fn), atomic_load(&p->ctx), atomic_load(&p->n_loads),
+                   atomic_load(&p->n_chunks));
+    }
+}
+
+static void pool_stop(gx_pool *p)
+{
+    pthread_mutex_lock(&p->mu);
+    atomic_store(&p->quit, 1);
+    pthread_cond_broadcast(&p->go);
+    pthread_mutex_unlock(&p->mu);
+    for (unsigned k = 0; k < p->n; k++) pthread_join(p->tid[k], NULL);
+    pthread_cond_destroy(&p->go);
+    pthread_mutex_destroy(&p->mu);
+    free(p);
+}
+
+/* Workers enough for p->threads (the caller is one), or as many as start. */
+static gx_pool *pool_get(gx_par *par)
+{
+    unsigned want = par->threads - 1;
+    gx_pool *p = par->pool;
+    if (!p) {
+        p = calloc(1, sizeof *p);
+        if (!p) return NULL;
+        if (pthread_mutex_init(&p->mu, NULL)) { free(p); return NULL; }
+        if (pthread_cond_init(&p->go, NULL)) { pthread_mutex_destroy(&p->mu); free(p); return NULL; }
+        atomic_init(&p->gen, 0);
+        atomic_init(&p->quit, 0);
+        atomic_init(&p->fn, NULL);
+        atomic_init(&p->ctx, NULL);
+        atomic_init(&p->n_loads, 0);
+        atomic_init(&p->n_chunks, 0);
+        atomic_init(&p->next, (uint_fast64_t)CLOSED);
+        atomic_init(&p->done, 0);
+        par->pool = p;
+    }
+    while (p->n < want && pthread_create(&p->tid[p->n], NULL, worker, p) == 0) p->n++;
+    return p->n ? p : NULL;
+}
+
+void gx_par_run(gx_par *par, size_t n, gx_chunk_fn fn, void *ctx)
+{
+    size_t nc = gx_chunks(n);
+    gx_pool *p = par->threads > 1 && nc > 1 ? pool_get(par) : NULL;
+    if (!p) {
+        for (size_t c = 0; c < nc; c++) {
+            size_t i0, i1;
+            chunk_bounds(n, c, &i0, &i1);
+            fn(ctx, c, i0, i1);
+        }
+        return;
+    }
+    /* no worker may claim a chunk while the job's fields change */
+    unsigned long g = atomic_load(&p->gen) + 1;
+    atomic_store(&p->next, ((uint_fast64_t)(uint32_t)g << 32) | CLOSED);
+    atomic_store(&p->fn, fn);
+    atomic_store(&p->ctx, ctx);
+    atomic_store(&p->n_loads, n);
+    atomic_store(&p->n_chunks, nc);
+    atomic_store(&p->done, 0);
+    atomic_store(&p->next, (uint_fast64_t)(uint32_t)g << 32);
+    pthread_mutex_lock(&p->mu);
+    atomic_store(&p->gen, g);
+    pthread_cond_broadcast(&p->go);
+    pthread_mutex_unlock(&p->mu);
+    run_chunks(p, (uint32_t)g, fn, ctx, n, nc);
+    /* the chunks left are running on workers */
+    for (unsigned s = 0; atomic_load_explicit(&p->done, memory_order_acquire) < nc; s++) {
+        if (s < 4096) CPU_RELAX();
+        else sched_yield();
+    }
+}
+
+unsigned gx_cpus(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    cpu_set_t set;
+    if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0 && CPU_COUNT(&set) < n)
+        n = CPU_COUNT(&set);
+    return n < 1 ? 1u : (unsigned long)n > GX_THREADS_MAX ? GX_THREADS_MAX : (unsigned)n;
+}
+
+void gx_par_set_threads(gx_par *p, unsigned asked, size_t n)
+{
+    unsigned t = asked == GX_THREADS_AUTO ? gx_cpus() : asked ? asked : 1;
+    if (t > GX_THREADS_MAX) t = GX_THREADS_MAX;
+    p->threads = n >= GX_PAR_MIN ? t : 1;
+}
+
+int gx_par_reserve(gx_par *p, size_t n)
+{
+    size_t nc = gx_chunks(n);
+    if (nc <= p->cap_parts) return 0;
+    void *q = aligned_alloc(64, nc * GX_PART_BYTES);
+    if (!q) return -1;
+    free(p->parts);
+    p->parts = q;
+    p->cap_parts = nc;
+    return 0;
+}
+
+unsigned gx_par_used(const gx_par *p)
+{
+    if (p->threads <= 1 || !p->pool) return 1;
+    return p->pool->n + 1 < p->threads ? p->pool->n + 1 : p->threads;
+}
+
+void gx_par_free(gx_par *p)
+{
+    if (p->pool) pool_stop(p->pool);
+    free(p->parts);
+    memset(p, 0, sizeof *p);
+}

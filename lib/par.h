@@ -1,0 +1,52 @@
+/* The sweeps over the loads in chunks, on one thread or several. Every sweep
+   sums per chunk of GX_CHUNK loads and then over the chunks in their order,
+   whichever thread ran which chunk: so the answers are the same to the bit
+   for any number of threads, and for systems of at most GX_CHUNK loads the
+   same as one pass over them all. */
+#ifndef GX_PAR_H
+#define GX_PAR_H
+
+#include "gaussrx.h"
+
+#include <stddef.h>
+
+/* GX_PS_BLOCK (16) times a power of two: a chunk is a whole subtree of the
+   pairwise sums (gx_cs_sum). 4,096 loads are 0.25 s / 245 at 10⁶ loads, a
+   few hundred microseconds of work to share out, against ~1 µs to claim one. */
+#define GX_CHUNK 4096
+/* Systems below this many loads solve on the calling thread whatever the
+   option: a sweep there is shorter than two threads take to meet. */
+#define GX_PAR_MIN 16384
+/* Each chunk's partial sums, in a slot of their own cache lines. */
+#define GX_PART_BYTES 512
+
+struct gx_pool;
+
+typedef struct gx_par {
+    unsigned threads;           /* for the current solve: 1, or up to GX_THREADS_MAX */
+    struct gx_pool *pool;       /* started at the first sweep that shares out, kept with the work */
+    unsigned char *parts;       /* GX_PART_BYTES per chunk */
+    size_t cap_parts;           /* chunks */
+} gx_par;
+
+/* One chunk's work: loads [i0, i1) of chunk c. */
+typedef void (*gx_chunk_fn)(void *ctx, size_t c, size_t i0, size_t i1);
+
+static inline size_t gx_chunks(size_t n_loads) { return n_loads ? (n_loads + GX_CHUNK - 1) / GX_CHUNK : 1; }
+
+/* Chunk c's slot (par->parts holds gx_chunks(n) of them: gx_par_reserve). */
+static inline void *gx_part(const gx_par *p, size_t c) { return p->parts + c * GX_PART_BYTES; }
+
+int gx_par_reserve(gx_par *p, size_t n_loads);
+/* The CPUs this process may use (at most GX_THREADS_MAX). */
+unsigned gx_cpus(void);
+/* threads asked by the options (gx_options.threads), for a system of n_loads. */
+void gx_par_set_threads(gx_par *p, unsigned asked, size_t n_loads);
+/* fn on every chunk of n_loads loads, on up to p->threads threads; returns
+   once all are done. Where workers cannot be started it runs them all here. */
+void gx_par_run(gx_par *p, size_t n_loads, gx_chunk_fn fn, void *ctx);
+/* The threads the sweeps run on: p->threads, or fewer where workers failed to start. */
+unsigned gx_par_used(const gx_par *p);
+void gx_par_free(gx_par *p);
+
+#endif

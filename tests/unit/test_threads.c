@@ -1,0 +1,213 @@
+/* options.threads (lib/par.c): a structured solve shares its sweeps over the
+   loads out in chunks of GX_CHUNK loads and sums chunk by chunk in order, so
+   its answers must not depend on the number of threads, to the bit: every
+   reported number of the solution, friction history and separation
+   included, on 1, 2 and 3 threads, on systems past GX_PAR_MIN and past
+   GX_SPEC_MIN loads (where the back pass runs the refinement's first sweep).
+   The chunks' pairwise sums must also be those of one pass over all the
+   loads, to the bit, where each load takes a term (the carrier's
+   acceleration). */
+#include "testlib.h"
+#include "internal.h"
+#include "pole.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define SAME(a, b, what) same_bits(&(a), &(b), sizeof(a), what, __LINE__)
+
+static void same_bits(const void *a, const void *b, size_t n, const char *what, int line)
+{
+    if (memcmp(a, b, n) == 0) return;
+    fail_msg("%s differs between thread counts (line %d)", what, line);
+}
+
+static void same_motion(const gx_motion *a, const gx_motion *b, size_t n)
+{
+    SAME(a->carrier, b->carrier, "carrier's accelerations");
+    for (size_t i = 0; i < n; i++) SAME(a->loads[i], b->loads[i], "a load's accelerations");
+}
+
+static void same_joints(const gx_joint_result *a, const gx_joint_result *b, size_t n)
+{
+    for (size_t k = 0; k < n; k++) {
+        SAME(a[k].load, b[k].load, "joint order");
+        SAME(a[k].force, b[k].force, "force");
+        SAME(a[k].moment, b[k].moment, "moment");
+        SAME(a[k].force_load_axes, b[k].force_load_axes, "force in load axes");
+        /* (only the first n_translation, n_rotation are set) */
+        assert_int_equal(a[k].n_translation, b[k].n_translation);
+        assert_int_equal(a[k].n_rotation, b[k].n_rotation);
+        same_bits(a[k].multipliers_translation, b[k].multipliers_translation,
+                  (size_t)a[k].n_translation * sizeof(double), "multipliers", __LINE__);
+        same_bits(a[k].multipliers_rotation, b[k].multipliers_rotation, (size_t)a[k].n_rotation * sizeof(double),
+                  "multipliers", __LINE__);
+        SAME(a[k].friction_force, b[k].friction_force, "friction force");
+        SAME(a[k].friction_moment, b[k].friction_moment, "friction moment");
+        SAME(a[k].state, b[k].state, "friction state");
+    }
+}
+
+static void same_friction(const gx_friction_report *a, const gx_friction_report *b, size_t joints)
+{
+    SAME(a->iterations, b->iterations, "friction iterations");
+    SAME(a->rounds, b->rounds, "friction rounds");
+    SAME(a->converged, b->converged, "friction convergence");
+    assert_int_equal(a->n_history, b->n_history);
+    for (size_t k = 0; k < a->n_history; k++) {
+        SAME(a->history[k].relative_change, b->history[k].relative_change, "history's change");
+        SAME(a->history[k].min_delta_z, b->history[k].min_delta_z, "history's min ΔZ");
+        for (size_t j = 0; j < joints; j++) SAME(a->history[k].joints[j], b->history[k].joints[j], "history's joint");
+    }
+}
+
+static void same_solution(const gx_solution *a, const gx_solution *b, size_t n)
+{
+    assert_int_equal(a->n_joints, b->n_joints);
+    same_joints(a->joints, b->joints, a->n_joints);
+    same_motion(&a->accelerations, &b->accelerations, n);
+    SAME(a->min_delta_z, b->min_delta_z, "min ΔZ");
+    for (size_t i = 0; i <= n; i++) SAME(a->delta_z_by_body[i], b->delta_z_by_body[i], "ΔZ of a body");
+    const gx_diagnostics *da = &a->diagnostics, *db = &b->diagnostics;
+    SAME(da->half_b_Ainv_b, db->half_b_Ainv_b, "½ bᵀA⁻¹b");
+    SAME(da->half_x_A_x, db->half_x_A_x, "½ xᵀAx");
+    SAME(da->residual, db->residual, "residual");
+    SAME(da->constraint_violation, db->constraint_violation, "constraint violation");
+    SAME(da->condition_estimate, db->condition_estimate, "condition estimate");
+    SAME(da->backward_error, db->backward_error, "backward error");
+    SAME(da->smallest_pivot, db->smallest_pivot, "smallest pivot");
+    SAME(da->refinement_steps, db->refinement_steps, "refinement steps");
+    same_friction(&a->friction, &b->friction, a->n_joints);
+    assert_int_equal(a->n_warnings, b->n_warnings);
+    assert_int_equal(a->has_separation, b->has_separation);
+    if (!a->has_separation) return;
+    const gx_separation *sa = &a->separation, *sb = &b->separation;
+    assert_int_equal(sa->n_joints_after, sb->n_joints_after);
+    same_joints(sa->joints_after, sb->joints_after, sa->n_joints_after);
+    same_motion(&sa->accelerations_after, &sb->accelerations_after, n);
+    SAME(sa->delta_s, sb->delta_s, "ΔS");
+    SAME(sa->min_delta_z_after, sb->min_delta_z_after, "min ΔZ after release");
+    same_friction(&sa->friction_after, &sb->friction_after, sa->n_joints_after);
+}
+
+typedef struct case_def {
+    uint64_t seed;
+    size_t loads;
+    double p_friction;
+    size_t released;   /* every so many loads released, or none */
+} case_def;
+
+static void threads_agree(const case_def *cd)
+{
+    tl_system_opts o;
+    tl_system_opts_default(&o);
+    o.p_friction = cd->p_friction;
+    gx_system_def def;
+    tl_random_system(cd->seed, cd->loads, &o, &def);
+    def.options.solver = GX_SOLVER_STRUCTURED;
+    const char **names = NULL;
+    if (cd->released) {
+        names = calloc(cd->loads / cd->released + 1, sizeof *names);
+        for (size_t i = 0; i < cd->loads; i += cd->released) names[def.options.n_release++] = def.loads[i].body.name;
+        def.options.release = names;
+    }
+    static const unsigned counts[] = {1, 2, 3};
+    gx_solution *sol[3];
+    for (int t = 0; t < 3; t++) {
+        def.options.threads = counts[t];
+        gx_system *sys = tl_system_new_ok(&def);
+        sol[t] = gx_solution_new();
+        tl_solve_ok(sys, sol[t]);
+        /* a second solve on the same solution: the workers kept, the sums the same */
+        tl_solve_ok(sys, sol[t]);
+        assert_int_equal(sol[t]->diagnostics.threads, (int)counts[t]);
+        if (t) same_solution(sol[0], sol[t], cd->loads);
+        gx_system_free(sys);
+    }
+    printf("  %zu loads%s%s: the same on 1, 2 and 3 threads (residual %.2e, %d refinement steps)\n", cd->loads,
+           cd->p_friction > 0 ? ", friction" : "", cd->released ? ", released" : "", sol[0]->diagnostics.residual,
+           sol[0]->diagnostics.refinement_steps);
+    for (int t = 0; t < 3; t++) gx_solution_free(sol[t]);
+    free(names);
+    tl_system_def_free(&def);
+}
+
+static void test_the_answers_do_not_depend_on_the_threads(void **state)
+{
+    (void)state;
+    static const case_def cases[] = {
+        {11, GX_PAR_MIN + 1000, 0.0, 0},
+        {12, GX_SPEC_MIN + 3 * GX_CHUNK + 17, 0.0, 0},
+        {13, GX_PAR_MIN + 123, 0.3, 0},
+        {14, GX_PAR_MIN + GX_CHUNK, 0.0, 7},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) threads_agree(&cases[k]);
+}
+
+/* Below GX_PAR_MIN loads a solve stays on the caller's thread. */
+static void test_small_systems_stay_on_one_thread(void **state)
+{
+    (void)state;
+    gx_system_def def;
+    tl_random_system(5, GX_PAR_MIN - 1, NULL, &def);
+    def.options.threads = GX_THREADS_AUTO;
+    gx_system *sys = tl_system_new_ok(&def);
+    gx_solution *sol = gx_solution_new();
+    tl_solve_ok(sys, sol);
+    assert_int_equal(sol->diagnostics.threads, 1);
+    assert_null(sol->work_->par.pool);
+    gx_solution_free(sol);
+    gx_system_free(sys);
+    tl_system_def_free(&def);
+}
+
+/* gx_cs_sum over chunks of gx_psum totals against gx_psum over every term at once. */
+static void test_chunked_pairwise_sums_are_the_single_pass(void **state)
+{
+    (void)state;
+    tl_rng r;
+    tl_rng_seed(&r, 77);
+    static const size_t sizes[] = {1, GX_CHUNK - 1, GX_CHUNK, GX_CHUNK + 1, 5 * GX_CHUNK, 11 * GX_CHUNK + 333,
+                                   64 * GX_CHUNK + 5};
+    for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
+        size_t n = sizes[s], nc = gx_chunks(n);
+        double *v = malloc(6 * n * sizeof *v);
+        for (size_t k = 0; k < 6 * n; k++) v[k] = tl_normal(&r) * exp(tl_uniform(&r, -20, 20));
+        gx_par par = {0};
+        assert_int_equal(gx_par_reserve(&par, n), 0);
+        gx_psum all;
+        gx_ps_init(&all, 6);
+        for (size_t c = 0; c < nc; c++) {
+            gx_psum p;
+            gx_ps_init(&p, 6);
+            size_t e = (c + 1) * GX_CHUNK < n ? (c + 1) * GX_CHUNK : n;
+            for (size_t i = c * GX_CHUNK; i < e; i++) {
+                for (int k = 0; k < 6; k++) {
+                    p.cur[k] += v[6 * i + k];
+                    all.cur[k] += v[6 * i + k];
+                }
+                gx_ps_next(&p);
+                gx_ps_next(&all);
+            }
+            gx_ps_total(&p, (double *)gx_part(&par, c));
+        }
+        double one[6], chunked[6];
+        gx_ps_total(&all, one);
+        gx_cs_sum(&par, nc, 0, 6, chunked);
+        assert_memory_equal(one, chunked, sizeof one);
+        gx_par_free(&par);
+        free(v);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_the_answers_do_not_depend_on_the_threads),
+        cmocka_unit_test(test_small_systems_stay_on_one_thread),
+        cmocka_unit_test(test_chunked_pairwise_sums_are_the_single_pass),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
