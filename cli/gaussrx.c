@@ -131,7 +131,7 @@ static int print_buf(const gx_buf *out)
 
 static int cmd_solve(const args *a, const char *data, size_t len)
 {
-    gx_limits lim = {.max_loads = 0};
+    gx_limits lim = {.max_loads = 0, .max_threads = GX_THREADS_MAX};
     gx_request_stats st;
     gx_buf out = {0};
     gx_solution *sol = gx_solution_new();
@@ -157,7 +157,7 @@ static int cmd_solve(const args *a, const char *data, size_t len)
 
 static int cmd_validate(const args *a, const char *data, size_t len)
 {
-    gx_limits lim = {.max_loads = 0};
+    gx_limits lim = {.max_loads = 0, .max_threads = GX_THREADS_MAX};
     gx_error err;
     gx_error_clear(&err);
     gx_system *sys = gx_decode(data, len, &lim, &err);

@@ -39,6 +39,8 @@ static const opt OPTS[] = {
      "HTTP worker threads"},
     {"--solver-threads", "GAUSSRX_SOLVER_THREADS", OPT_UINT, OFF(solver_threads), 1, 1024, "N",
      "threads solving the cases of batches"},
+    {"--threads-per-solve", "GAUSSRX_THREADS_PER_SOLVE", OPT_UINT, OFF(threads_per_solve), 1, 64, "N",
+     "most threads one solve may share its sweeps with, when its options.threads asks (16,384 loads and up)"},
     {"--batch-queue", "GAUSSRX_BATCH_QUEUE", OPT_UINT, OFF(batch_queue), 1, 1000000, "N",
      "batches waiting for a solver thread; more are refused with 503"},
     {"--max-body", "GAUSSRX_MAX_BODY", OPT_SIZE, OFF(max_body), 1, 1ull << 40, "BYTES",
@@ -87,6 +89,7 @@ static void set_defaults(gxd_config *cfg)
     cfg->port = 8080;
     cfg->threads = online_cpus();
     cfg->solver_threads = 0;          /* resolved to threads after loading */
+    cfg->threads_per_solve = 1;       /* the worker threads already use every CPU */
     cfg->batch_queue = 64;
     cfg->max_body = 64 * MIB;
     cfg->max_loads = 100000;

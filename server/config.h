@@ -15,6 +15,7 @@ typedef struct gxd_config {
     unsigned port;                 /* 0: the kernel picks a free port */
     unsigned threads;              /* HTTP worker threads (MHD thread pool) */
     unsigned solver_threads;       /* batch solver threads */
+    unsigned threads_per_solve;    /* most threads one solve's options.threads may have */
     unsigned batch_queue;          /* batches waiting for a solver thread before 503 */
     size_t max_body;               /* bytes */
     size_t max_loads;              /* per request / per batch case */

@@ -67,6 +67,7 @@ static void log_listening(const gxd_config *cfg, const gxd_http *h)
     gxd_line_uint(&l, "port", gxd_http_port(h));
     gxd_line_uint(&l, "threads", cfg->threads);
     gxd_line_uint(&l, "solver_threads", cfg->solver_threads);
+    gxd_line_uint(&l, "threads_per_solve", cfg->threads_per_solve);
     gxd_line_uint(&l, "max_connections", gxd_http_connection_cap(h));
     gxd_line_uint(&l, "max_body", cfg->max_body);
     gxd_line_uint(&l, "max_loads", cfg->max_loads);
@@ -130,7 +131,8 @@ static int serve(const gxd_config *cfg, unsigned long fds, const sigset_t *set)
 {
     char err[256];
     gxd_pool *pool = gxd_pool_new(cfg->solver_threads, cfg->batch_queue);
-    gxd_routes_config rc = {.max_body = cfg->max_body, .max_loads = cfg->max_loads, .pool = pool,
+    gxd_routes_config rc = {.max_body = cfg->max_body, .max_loads = cfg->max_loads,
+                            .threads_per_solve = cfg->threads_per_solve, .pool = pool,
                             .parse_threads = cfg->solver_threads};
     if (!pool || gxd_routes_init(&rc) != 0) {
         gxd_log_msg("error", "start", "cannot start the solver threads (out of memory?)");

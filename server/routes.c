@@ -180,7 +180,7 @@ static gxd_step solve(const gxd_request *rq, gxd_reply *rp)
     gx_solution *scratch = thread_scratch();
     if (!scratch)
         return fixed(rp, GXD_FIXED_INTERNAL);
-    gx_limits lim = {.max_loads = g_cfg.max_loads};
+    gx_limits lim = {.max_loads = g_cfg.max_loads, .max_threads = g_cfg.threads_per_solve};
     gx_request_stats st = {0};
     size_t before = rp->out->len;
     int status = gx_solve_json(rq->body, rq->body_len, &lim, 0, rp->out, scratch, &st);
@@ -209,7 +209,7 @@ static gxd_step batch(const gxd_request *rq, gxd_reply *rp)
         (void)gx_buf_append(rp->out, empty, sizeof empty - 1);   /* failed: dynamic() says 500 */
         return dynamic(rp, 200, before);
     }
-    gx_limits lim = {.max_loads = g_cfg.max_loads};
+    gx_limits lim = {.max_loads = g_cfg.max_loads, .max_threads = g_cfg.threads_per_solve};
     int overloaded;
     rp->job = gxd_job_submit(g_cfg.pool, b, &lim, &overloaded);
     if (!rp->job) {

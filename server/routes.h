@@ -84,6 +84,7 @@ typedef enum gxd_step { GXD_REPLY, GXD_NEED_BODY, GXD_PENDING } gxd_step;
 
 typedef struct gxd_routes_config {
     size_t max_body, max_loads;
+    unsigned threads_per_solve;   /* gx_limits.max_threads */
     gxd_pool *pool;               /* solves batch cases */
     unsigned parse_threads;       /* a large batch is parsed on this many threads (0: 1) */
 } gxd_routes_config;

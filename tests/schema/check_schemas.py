@@ -536,6 +536,11 @@ INVALID_REQUESTS = [
     ("release a bare name", "release-two-of-four", [(S, "/options/release", "load-1")]),
     ("include_matrix a string", "rail-slip", [(S, "/options", {"include_matrix": "yes"})]),
     ("include_matrix 1", "rail-slip", [(S, "/options", {"include_matrix": 1})]),
+    ("threads 0", "rail-slip", [(S, "/options", {"threads": 0})]),
+    ("threads 65", "rail-slip", [(S, "/options", {"threads": 65})]),
+    ("threads 2.5", "rail-slip", [(S, "/options", {"threads": 2.5})]),
+    ("threads a word other than auto", "rail-slip", [(S, "/options", {"threads": "all"})]),
+    ("threads as a string", "rail-slip", [(S, "/options", {"threads": "2"})]),
 ]
 
 # Requests the schema must accept (physics aside): the optional and
@@ -572,7 +577,7 @@ VALID_REQUESTS = [
     ("options empty", "rail-slip", [(S, "/options", {})]),
     ("every option", "rail-slip",
      [(S, "/options", {"friction": {"tolerance": 1e-6, "max_iterations": 10000, "method": "fixed_point"},
-                       "solver": "structured", "release": "all", "include_matrix": True})]),
+                       "solver": "structured", "release": "all", "include_matrix": True, "threads": 2})]),
     ("max_iterations 1", "rail-slip", [(S, "/options", {"friction": {"max_iterations": 1}})]),
     ("max_iterations 100.0 (an integer in JSON Schema)", "rail-slip",
      [(S, "/options", {"friction": {"max_iterations": 100.0}})]),
@@ -581,6 +586,10 @@ VALID_REQUESTS = [
     ("release all", "release-two-of-four", [(S, "/options/release", "all")]),
     ("release one name", "release-two-of-four", [(S, "/options/release", ["load-0"])]),
     ("include_matrix false", "rail-slip", [(S, "/options", {"include_matrix": False})]),
+    ("threads 1", "rail-slip", [(S, "/options", {"threads": 1})]),
+    ("threads 64", "rail-slip", [(S, "/options", {"threads": 64})]),
+    ("threads 2.0 (an integer in JSON Schema)", "rail-slip", [(S, "/options", {"threads": 2.0})]),
+    ("threads auto", "rail-slip", [(S, "/options", {"threads": "auto"})]),
     ("a second load", "rail-slip", [(S, "/loads/-", {"name": "store-2", "mass": 10, "inertia": [1, 1, 1],
                                                      "joint": {"type": "fixed", "pole": {"load": [0, 0, 0], "carrier": [2, 0, 0]}}})]),
 ]

@@ -229,6 +229,7 @@ def mutate(base_name, doc, rng, enums):
             {"release": rng.choice(["all", "none", [], names[:1], names[:1] * 2, names, [""], ["no-such-load"],
                                     "ALL", True])},
             {"include_matrix": rng.choice([True, False, 0, "true", None])},
+            {"threads": rng.choice([1, 2, 64, 0, 65, 2.0, 2.5, "auto", "2", "all", None, True])},
             {"friction": {"tolerance": 1e-8, "max_iterations": 50, "method": "fixed_point"},
              "solver": rng.choice(["dense", "structured"]), "include_matrix": True},
         ])
