@@ -18,7 +18,7 @@ LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/%.o)
 SERVER_SRC := $(filter-out server/main.c,$(wildcard server/*.c))
 SERVER_OBJ := $(SERVER_SRC:%.c=$(BUILD)/%.o)
 
-.PHONY: all deps run test unit integration install sanitize bench clean
+.PHONY: all deps run test unit integration install sanitize tsan-unit bench clean
 all: $(BUILD)/libgaussrx.a $(BUILD)/libgaussrx.so $(BUILD)/gaussrxd $(BUILD)/gaussrx
 
 $(BUILD)/%.o: %.c $(wildcard include/*.h lib/*.h server/*.h)
@@ -83,6 +83,13 @@ sanitize:
 	  EXTRA_CFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined" \
 	  LDFLAGS="-fsanitize=address,undefined" all unit integration
 
+# The shared sweeps (options.threads) under ThreadSanitizer, into build-tsan/:
+# test_threads solves on 1, 2 and 3 threads; a data race fails it.
+tsan-unit:
+	$(MAKE) BUILD=build-tsan OPT="-O1 -g" EXTRA_CFLAGS="-fsanitize=thread" LDFLAGS="-fsanitize=thread" \
+	  build-tsan/tests/test_threads
+	TSAN_OPTIONS=halt_on_error=1 ./build-tsan/tests/test_threads
+
 # Benchmarks (never in make test): the solver table and the daemon under wrk.
 $(BUILD)/bench: bench/bench.c $(BUILD)/libgaussrx.a
 	$(CC) $(STD) -D_GNU_SOURCE $(WARN) -O2 -g -Iinclude -o $@ $< $(BUILD)/libgaussrx.a $(LDFLAGS) $(LDLIBS)
@@ -92,6 +99,6 @@ bench: all $(BUILD)/bench
 	@if [ -x bench/http.sh ]; then bench/http.sh $(BUILD)/gaussrxd; fi
 
 clean:
-	rm -rf build build-san build-fuzz
+	rm -rf build build-san build-tsan build-fuzz
 
 -include mk/*.mk

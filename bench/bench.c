@@ -266,11 +266,13 @@ typedef struct row {
     double bytes_per_load;
     double violation;
     double t_simbody;
+    double t_par;               /* structured on every CPU (options.threads "auto") */
+    int par_threads;
 } row;
 
 static row measure(size_t L, int with_dense, int reps, double min_s)
 {
-    row r = {L, NAN, NAN, NAN, NAN, NAN, NAN};
+    row r = {L, NAN, NAN, NAN, NAN, NAN, NAN, NAN, 1};
     gx_error err;
     gx_system_def d = make_system(L, 0);
     if (L <= 4096) r.t_simbody = time_simbody(&d);
@@ -284,6 +286,16 @@ static row measure(size_t L, int with_dense, int reps, double min_s)
     r.bytes_per_load = (double)(heap_in_use() - h0) / (double)L;
     gx_solution_free(sol);
     gx_system_free(sys);
+    if (L >= 16384) {
+        d.options.threads = GX_THREADS_AUTO;
+        sys = gx_system_new(&d, &err);
+        sol = gx_solution_new();
+        r.t_par = time_solve(sys, sol, reps, min_s);
+        r.par_threads = sol->diagnostics.threads;
+        gx_solution_free(sol);
+        gx_system_free(sys);
+        d.options.threads = 1;
+    }
     if (with_dense) {
         d.options.solver = GX_SOLVER_DENSE;
         sys = gx_system_new(&d, &err);
@@ -414,8 +426,16 @@ int main(int argc, char **argv)
         free_def(&d);
         return 0;
     }
-    if ((argc == 4 || argc == 5) && !strcmp(argv[1], "--profile")) {
-        gx_system_def d = make_system(strtoul(argv[2], NULL, 10), argc == 5 && !strcmp(argv[4], "friction"));
+    if (argc >= 4 && !strcmp(argv[1], "--profile")) {
+        int friction = 0;
+        unsigned threads = 1;
+        for (int i = 4; i < argc; i++) {
+            if (!strcmp(argv[i], "friction")) friction = 1;
+            else if (!strcmp(argv[i], "threads") && i + 1 < argc) threads = (unsigned)strtoul(argv[++i], NULL, 10);
+            else { fprintf(stderr, "usage: bench --profile L K [friction] [threads N]\n"); return 2; }
+        }
+        gx_system_def d = make_system(strtoul(argv[2], NULL, 10), friction);
+        d.options.threads = threads;
         gx_error err;
         gx_system *sys = gx_system_new(&d, &err);
         gx_solution *sol = gx_solution_new();
@@ -427,10 +447,11 @@ int main(int argc, char **argv)
         t0 = now();
         for (long i = 1; i < k; i++) gx_solve(sys, sol, NULL);
         double warm = k > 1 ? (now() - t0) / (double)(k - 1) : first;
-        printf("%.3e s per solve (refinement steps %d, residual %.2e, condition estimate %.3g; the first solve "
-               "%.3e s)\n",
+        printf("%.3e s per solve (refinement steps %d, residual %.2e, condition estimate %.3g, %d thread%s; the "
+               "first solve %.3e s)\n",
                warm, sol->diagnostics.refinement_steps, sol->diagnostics.residual,
-               sol->diagnostics.condition_estimate, first);
+               sol->diagnostics.condition_estimate, sol->diagnostics.threads, sol->diagnostics.threads > 1 ? "s" : "",
+               first);
         for (size_t w = 0; w < sol->n_warnings; w++)
             printf("warning %s: %s\n", sol->warnings[w].code, sol->warnings[w].message);
         gx_solution_free(sol);
@@ -468,8 +489,8 @@ int main(int argc, char **argv)
     }
     static const size_t sizes[] = {1, 4, 16, 64, 256, 1024, 4096, 16384, 65536, 262144, 1000000};
     printf("gaussrx %s bench: medians of repeated runs in one process (seconds per solve)\n", GX_VERSION);
-    printf("%9s %12s %12s %10s %10s %12s %10s %12s %10s\n", "L", "dense", "structured", "dense/str", "us/load",
-           "5 friction", "B/load", "simbody", "simb/str");
+    printf("%9s %12s %12s %10s %10s %12s %10s %12s %10s %16s %8s\n", "L", "dense", "structured", "dense/str",
+           "us/load", "5 friction", "B/load", "simbody", "simb/str", "all CPUs", "speedup");
     row rows[16];
     int nr = 0;
     for (size_t k = 0; k < sizeof sizes / sizeof *sizes && sizes[k] <= max_loads; k++) {
@@ -478,7 +499,11 @@ int main(int argc, char **argv)
         int reps = L >= 65536 ? 5 : 11;
         row r = measure(L, dense, reps, L >= 65536 ? 0.0 : (quick ? 0.002 : 0.01));
         rows[nr++] = r;
-        char dstr[16] = "-", ratio[16] = "-", sstr[16] = "-", sratio[16] = "-";
+        char dstr[16] = "-", ratio[16] = "-", sstr[16] = "-", sratio[16] = "-", pstr[24] = "-", pratio[16] = "-";
+        if (!isnan(r.t_par)) {
+            snprintf(pstr, sizeof pstr, "%.3e (%d)", r.t_par, r.par_threads);
+            snprintf(pratio, sizeof pratio, "%.2f", r.t_struct / r.t_par);
+        }
         if (!isnan(r.t_dense)) {
             snprintf(dstr, sizeof dstr, "%.3e", r.t_dense);
             snprintf(ratio, sizeof ratio, "%.1f", r.t_dense / r.t_struct);
@@ -487,8 +512,8 @@ int main(int argc, char **argv)
             snprintf(sstr, sizeof sstr, "%.3e", r.t_simbody);
             snprintf(sratio, sizeof sratio, "%.1f", r.t_simbody / r.t_struct);
         }
-        printf("%9zu %12s %12.3e %10s %10.4f %12.3e %10.0f %12s %10s\n", L, dstr, r.t_struct, ratio,
-               1e6 * r.t_struct / (double)L, r.t_fric, r.bytes_per_load, sstr, sratio);
+        printf("%9zu %12s %12.3e %10s %10.4f %12.3e %10.0f %12s %10s %16s %8s\n", L, dstr, r.t_struct, ratio,
+               1e6 * r.t_struct / (double)L, r.t_fric, r.bytes_per_load, sstr, sratio, pstr, pratio);
         fflush(stdout);
     }
     /* fitted exponent of the structured time over L >= 256 */
@@ -499,7 +524,7 @@ int main(int argc, char **argv)
             double x = log((double)rows[k].L), y = log(rows[k].t_struct);
             sx += x; sy += y; sxx += x * x; sxy += x * y; m++;
         }
-    if (m >= 2) printf("structured time ~ L^%.3f over L >= 256\n", (m * sxy - sx * sy) / (m * sxx - sx * sx));
+    if (m >= 2) printf("structured time ~ L^%.3f over L >= 256 (one thread)\n", (m * sxy - sx * sy) / (m * sxx - sx * sx));
     soyuz_shares(soyuz);
     soyuz_friction(soyuz);
     return 0;
