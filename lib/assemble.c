@@ -18,10 +18,17 @@ int gx_is_axes(const double (*e)[3])
 
 /* Where each chunk of loads (par.h) starts among the rows and the held
    joints, so that the sweeps can lay out and report the chunks in any order:
-   from bytes alone (rows_of), 5 MB at 10⁶ loads. */
+   from bytes alone (rows_of), 5 MB at 10⁶ loads. The entry past the last
+   chunk bounds its rows (gx_layout_load); the totals are the sweeps' own. */
 static void chunk_starts(gx_layout *L, const struct gx_system *sys)
 {
     size_t n = sys->n, nc = gx_chunks(n), rows = 0, held = 0;
+    L->chunk_row[0] = L->chunk_held[0] = 0;
+    if (nc == 1) {
+        /* one chunk lays out and reports every load: nothing to count */
+        L->chunk_row[1] = L->chunk_held[1] = SIZE_MAX;
+        return;
+    }
     const unsigned char *ro = sys->rows_of;
     for (size_t c = 0; c < nc; c++) {
         L->chunk_row[c] = rows;

@@ -436,7 +436,7 @@ static GX_ALWAYS_INLINE void finish_load(gx_factor *F, const struct gx_system *s
 typedef struct factor_part {
     double s[6], r0max, anorm, dinv;
     double ks[NTRI], rs[10], ts[6];
-    size_t dinv_load, bad_load;
+    size_t dinv_load, bad_load, rows_end;
     int bad;
 } factor_part;
 _Static_assert(sizeof(factor_part) <= GX_PART_BYTES, "a chunk's slot holds its sums");
@@ -487,6 +487,7 @@ static void factor_chunk(void *ctx, size_t c, size_t i0, size_t i1)
         cur ^= 1;
     }
     if (have) finish_load(F, sys, L, &pd[cur ^ 1], j->b, &fs);
+    out->rows_end = next;
     for (int k = 0; k < 6; k++) out->s[k] = fs.s[k];
     out->r0max = fs.r0max;
     out->anorm = fs.anorm;
@@ -552,7 +553,7 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
        in its linear part and ≤ max(1, |r0|) in its angular part */
     double s[6], anorm, r0max, rigid[10], tri[NTRI];
     if (factor_merge(F, sys, L, s, &anorm, &r0max, tri, rigid, err)) return -1;
-    size_t next = L->chunk_row[gx_chunks(sys->n)];
+    size_t next = ((const factor_part *)gx_part(L->par, gx_chunks(sys->n) - 1))->rows_end;
     L->n_rows = next;
     F->n = next;
     unpack_tri(tri, F->K);
@@ -744,8 +745,8 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
 
 #define BACK_PART(j, c) ((back_part *)gx_part((j)->L->par, (c)))
 
-/* The back sweeps, one function each (GCC's inlining budget is per
-   function: with several in one it left pmv and gx_wrench out of line). */
+/* The back sweeps, one per use: inlined where a system is one chunk
+   (gx_par_run), called by the workers otherwise. */
 static void back_spec_probe(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
@@ -804,9 +805,12 @@ static void back_run(const back_job *j, gx_chunk_fn fn, back_sums *out)
     double d2 = 0, x2 = 0, p1 = 0, z = 0, z0f[6] = {0, 0, 0, 0, 0, 0};
     for (size_t c = 0; c < nc; c++) {
         const back_part *p = BACK_PART(j, c);
-        d2 += p->d2;
-        x2 += p->x2;
-        p1 += p->p1;
+        if (fn == back_add) {
+            d2 += p->d2;
+            x2 += p->x2;
+        }
+        if (j->pc) p1 += p->p1;
+        if (!j->dz) continue;
         z += p->z;
         for (int k = 0; k < 6; k++) z0f[k] += p->z0f[k];
     }
@@ -840,7 +844,9 @@ void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layo
     back_job j = {F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, x, q, xs, dz != NULL, have_pc ? &pc : NULL,
                   spec ? p0 : NULL, spec ? F->pg : NULL};
     back_sums r;
-    back_run(&j, spec ? (have_pc ? back_spec_probe : back_spec) : (have_pc ? back_probe : back_plain), &r);
+    if (spec) back_run(&j, have_pc ? back_spec_probe : back_spec, &r);
+    else if (have_pc) back_run(&j, back_probe, &r);
+    else back_run(&j, back_plain, &r);
     if (dz) *dz = r.dz;
     if (have_pc) F->probe = r.probe;
     if (!spec) return;
@@ -913,7 +919,8 @@ void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_
     /* an iteration's sweep (no q̈) compiled apart from the round's last */
     back_job j = {F, sys, L, Pf, Qf, F->pb, N, ph, u, x, q, xs, dz != NULL, NULL, NULL, NULL};
     back_sums r;
-    back_run(&j, q ? back_friction : back_iterate, &r);
+    if (q) back_run(&j, back_friction, &r);
+    else back_run(&j, back_iterate, &r);
     if (dz) *dz = r.dz;
 }
 

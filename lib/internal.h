@@ -120,7 +120,7 @@ typedef struct gx_layout {
     unsigned char *ax;          /* GX_AX_V, GX_AX_W: that group is exactly the carrier's axes */
     double (*e)[3];             /* row directions */
     double (*ed)[3];            /* their dual basis, per joint group; only for loads with ld->dual */
-    size_t *chunk_row;          /* per chunk (par.h), and one past the last: its first row */
+    size_t *chunk_row;          /* per chunk (par.h): its first row; past the last, a bound */
     size_t *chunk_held;         /* the same: the held joints before it */
     gx_par *par;                /* the work's: the threads its sweeps run on */
 } gx_layout;

@@ -5,6 +5,7 @@
    sleeps: a solve's sweeps follow one another within microseconds. */
 #define _GNU_SOURCE   /* sched_getaffinity, CPU_COUNT */
 #include "par.h"
+#include "pole.h"
 
 #include <pthread.h>
 #include <sched.h>
@@ -119,7 +120,7 @@ static gx_pool *pool_get(gx_par *par)
     return p->n ? p : NULL;
 }
 
-void gx_par_run(gx_par *par, size_t n, gx_chunk_fn fn, void *ctx)
+void gx_par_chunks(gx_par *par, size_t n, gx_chunk_fn fn, void *ctx)
 {
     size_t nc = gx_chunks(n);
     gx_pool *p = par->threads > 1 && nc > 1 ? pool_get(par) : NULL;
@@ -150,6 +151,28 @@ void gx_par_run(gx_par *par, size_t n, gx_chunk_fn fn, void *ctx)
         if (s < 4096) CPU_RELAX();
         else sched_yield();
     }
+}
+
+/* gx_cs_sum (pole.h) over more than one chunk. */
+void gx_cs_sum_chunks(const gx_par *par, size_t nc, size_t off, int n, double *out)
+{
+    double lvl[GX_PS_LEVELS][36];
+    unsigned long full = 0;
+    for (size_t c = 0; c + 1 < nc; c++) {
+        const double *t = (const double *)((const unsigned char *)gx_part(par, c) + off);
+        double cur[36];
+        for (int j = 0; j < n; j++) cur[j] = t[j];
+        unsigned long b = full++;
+        int k = 0;
+        for (; b & 1; b >>= 1, k++)
+            for (int j = 0; j < n; j++) cur[j] += lvl[k][j];
+        for (int j = 0; j < n; j++) lvl[k][j] = cur[j];
+    }
+    const double *t = (const double *)((const unsigned char *)gx_part(par, nc - 1) + off);
+    for (int j = 0; j < n; j++) out[j] = t[j];
+    for (int k = 0; (full >> k) != 0; k++)
+        if ((full >> k) & 1)
+            for (int j = 0; j < n; j++) out[j] += lvl[k][j];
 }
 
 unsigned gx_cpus(void)

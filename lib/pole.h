@@ -64,25 +64,13 @@ static inline void gx_ps_total(const gx_psum *p, double *out)
    whole subtree of gx_psum's, so where every load takes one (the carrier's
    acceleration, say) the sum is to the bit the one of a single pass over
    all the loads. Either way it does not depend on the threads. */
+void gx_cs_sum_chunks(const gx_par *par, size_t nc, size_t off, int n, double *out);   /* par.c */
+
 static inline void gx_cs_sum(const gx_par *par, size_t nc, size_t off, int n, double *out)
 {
-    double lvl[GX_PS_LEVELS][36];
-    unsigned long full = 0;
-    for (size_t c = 0; c + 1 < nc; c++) {
-        const double *t = (const double *)((const unsigned char *)gx_part(par, c) + off);
-        double cur[36];
-        for (int j = 0; j < n; j++) cur[j] = t[j];
-        unsigned long b = full++;
-        int k = 0;
-        for (; b & 1; b >>= 1, k++)
-            for (int j = 0; j < n; j++) cur[j] += lvl[k][j];
-        for (int j = 0; j < n; j++) lvl[k][j] = cur[j];
-    }
-    const double *t = (const double *)((const unsigned char *)gx_part(par, nc - 1) + off);
+    if (nc > 1) { gx_cs_sum_chunks(par, nc, off, n, out); return; }
+    const double *t = (const double *)((const unsigned char *)gx_part(par, 0) + off);
     for (int j = 0; j < n; j++) out[j] = t[j];
-    for (int k = 0; (full >> k) != 0; k++)
-        if ((full >> k) & 1)
-            for (int j = 0; j < n; j++) out[j] += lvl[k][j];
 }
 
 /* Ψ v */

@@ -190,6 +190,7 @@ static void fill_joint(const struct gx_system *sys, const struct gx_work *w, siz
 typedef struct report_part {
     double f0[6], total, sum;
     gx_resid rz;
+    size_t j_end;
 } report_part;
 _Static_assert(sizeof(report_part) <= GX_PART_BYTES, "a chunk's slot holds its sums");
 
@@ -238,6 +239,7 @@ static void report_chunk(void *ctx, size_t c, size_t i0, size_t i1)
         fill_joint(sys, w, i, r);
         for (int k = 0; k < 3; k++) sum += r->force[k] + r->moment[k] + r->friction_force[k] + r->friction_moment[k];
     }
+    p->j_end = j;
     for (int k = 0; k < 6; k++) p->f0[k] = f0[k];
     p->total = total;
     p->sum = sum;
@@ -272,7 +274,7 @@ static size_t report_pass(const struct gx_system *sys, struct gx_work *w, gx_joi
         w->res_pending = 0;
     }
     *acc = sum + q[0] + q[1] + q[2] + q[3] + q[4] + q[5];
-    return w->lay.chunk_held[nc];
+    return ((const report_part *)gx_part(w->lay.par, nc - 1))->j_end;
 }
 
 /* S = Σ ½(m V̇² + ω̇ᵀIω̇) + ω̇·(ω × Iω): the energy of accelerations (1.3). */
