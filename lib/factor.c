@@ -886,17 +886,39 @@ void gx_structured_unit_response(const gx_factor *F, const struct gx_system *sys
     gx_psit(ld->r0, c, uh);
 }
 
-/* û_i = K⁻¹ĉ_i for the loads with friction, four at a time. */
-void gx_structured_unit_solve(const gx_factor *F, const struct gx_system *sys, double *uh)
+/* û_i = K⁻¹ĉ_i for the loads [i0, i1) with friction, four at a time (each
+   vector's arithmetic is its own: the groups do not change it). */
+void gx_structured_unit_solve(const gx_factor *F, const struct gx_system *sys, double *uh, size_t i0, size_t i1)
 {
     double *v[4];
     int m = 0;
-    for (size_t i = 0; i < sys->n; i++) {
+    for (size_t i = i0; i < i1; i++) {
         if (!sys->loads[i].has_friction) continue;
         v[m++] = uh + 6 * i;
         if (m == 4) { carrier_solve_group(F, v, m); m = 0; }
     }
     if (m) carrier_solve_group(F, v, m);
+}
+
+typedef struct unit_job {
+    const struct gx_system *sys;
+    const gx_layout *L;
+    const double *N, *uh;
+} unit_job;
+
+/* Σ N_i û_i over a chunk's loads with friction, pairwise. */
+static GX_ALWAYS_INLINE void unit_sum_chunk(void *ctx, size_t c, size_t i0, size_t i1)
+{
+    const unit_job *j = ctx;
+    gx_psum us;
+    gx_ps_init(&us, 6);
+    for (size_t i = i0; i < i1; i++) {
+        if (!j->sys->loads[i].has_friction || !lay_rows(j->L, i)) continue;
+        double nn = j->N[i];
+        for (int k = 0; k < 6; k++) us.cur[k] += nn * j->uh[6 * i + k];
+        gx_ps_next(&us);
+    }
+    gx_ps_total(&us, (double *)gx_part(j->L->par, c));
 }
 
 /* x, xs at normals N (ph, uh from gx_structured_unit_response, 6 per load
@@ -906,15 +928,9 @@ void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_
                             double *q, double *xs, double *dz)
 {
     double u[6];
-    gx_psum us;
-    gx_ps_init(&us, 6);
-    for (size_t i = 0; i < sys->n; i++) {
-        if (!sys->loads[i].has_friction || !lay_rows(L, i)) continue;
-        double nn = N[i];
-        for (int k = 0; k < 6; k++) us.cur[k] += nn * uh[6 * i + k];
-        gx_ps_next(&us);
-    }
-    gx_ps_total(&us, u);
+    unit_job uj = {sys, L, N, uh};
+    gx_par_run(L->par, sys->n, unit_sum_chunk, &uj);
+    gx_cs_sum(L->par, gx_chunks(sys->n), 0, 6, u);
     for (int k = 0; k < 6; k++) u[k] += F->u0[k];
     /* an iteration's sweep (no q̈) compiled apart from the round's last */
     back_job j = {F, sys, L, Pf, Qf, F->pb, N, ph, u, x, q, xs, dz != NULL, NULL, NULL, NULL};

@@ -58,16 +58,36 @@ static void evaluate(const struct gx_system *sys, struct gx_work *w, size_t nf, 
     normals_of(sys, w, nf, g);
 }
 
-/* Bookkeeping shared by both methods after the solve of iteration k. */
-static int step_done(const struct gx_system *sys, struct gx_work *w, int k, double *steps, run *out)
+/* The change of the joints' R, M since the last iteration, ‖Δx‖² and ‖x‖²
+   summed by chunk (par.h); xs_prev takes xs. */
+typedef struct change_part {
+    double step, size;
+} change_part;
+
+static GX_ALWAYS_INLINE void change_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 {
-    size_t m = 6 * sys->n;
+    struct gx_work *w = ctx;
     double step = 0, size = 0;
-    for (size_t j = 0; j < m; j++) {
+    for (size_t j = 6 * i0; j < 6 * i1; j++) {
         double a = w->xs[j], d = a - w->xs_prev[j];
         step += d * d;
         size += a * a;
         w->xs_prev[j] = a;
+    }
+    change_part *p = gx_part(w->lay.par, c);
+    p->step = step;
+    p->size = size;
+}
+
+/* Bookkeeping shared by both methods after the solve of iteration k. */
+static int step_done(const struct gx_system *sys, struct gx_work *w, int k, double *steps, run *out)
+{
+    double step = 0, size = 0;
+    gx_par_run(w->lay.par, sys->n, change_chunk, w);
+    for (size_t c = 0; c < gx_chunks(sys->n); c++) {
+        const change_part *p = gx_part(w->lay.par, c);
+        step += p->step;
+        size += p->size;
     }
     double rel = size > 0 ? sqrt(step / size) : sqrt(step);
     steps[k % 4] = sqrt(step);

@@ -287,7 +287,7 @@ void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layo
                         const double *Qf, double *x, double *q, double *xs, double *dz, int probe, int spec);
 void gx_structured_unit_response(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i,
                                  const double *g, double *ph, double *uh);
-void gx_structured_unit_solve(const gx_factor *F, const struct gx_system *sys, double *uh);
+void gx_structured_unit_solve(const gx_factor *F, const struct gx_system *sys, double *uh, size_t i0, size_t i1);
 void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *N,
                             const double *ph, const double *uh, const double *Pf, const double *Qf, double *x,
                             double *q, double *xs, double *dz);

@@ -27,26 +27,54 @@ static void joint_slip(const struct gx_system *sys, const struct gx_work *w, siz
         v3_scale(Q, -ld->mu * ld->rf * N, w->dir_w + 3 * i);
 }
 
+typedef struct resp_job {
+    const struct gx_system *sys;
+    struct gx_work *w;
+} resp_job;
+
+static GX_ALWAYS_INLINE void resp_chunk(void *ctx, size_t c, size_t i0, size_t i1)
+{
+    const resp_job *j = ctx;
+    struct gx_work *w = j->w;
+    (void)c;
+    for (size_t i = i0; i < i1; i++) {
+        if (!j->sys->loads[i].has_friction) continue;
+        double g[6];
+        joint_slip(j->sys, w, i, 1.0, g, g + 3);
+        gx_structured_unit_response(&w->fac, j->sys, &w->lay, i, g, w->ph + 6 * i, w->uh + 6 * i);
+    }
+    gx_structured_unit_solve(&w->fac, j->sys, w->uh, i0, i1);
+}
+
 /* The structured solver's per-round response to each joint's unit friction
    (gx_structured_friction), once the round's factor and channels are set. */
 static void unit_responses(const struct gx_system *sys, struct gx_work *w)
 {
     if (w->resp_valid) return;
-    for (size_t i = 0; i < sys->n; i++) {
-        if (!sys->loads[i].has_friction) continue;
-        double g[6];
-        joint_slip(sys, w, i, 1.0, g, g + 3);
-        gx_structured_unit_response(&w->fac, sys, &w->lay, i, g, w->ph + 6 * i, w->uh + 6 * i);
-    }
-    gx_structured_unit_solve(&w->fac, sys, w->uh);
+    resp_job j = {sys, w};
+    gx_par_run(w->lay.par, sys->n, resp_chunk, &j);
     w->resp_valid = 1;
+}
+
+typedef struct slip_job {
+    const struct gx_system *sys;
+    struct gx_work *w;
+    const double *N;
+} slip_job;
+
+static GX_ALWAYS_INLINE void slip_chunk(void *ctx, size_t c, size_t i0, size_t i1)
+{
+    const slip_job *j = ctx;
+    (void)c;
+    for (size_t i = i0; i < i1; i++) joint_slip(j->sys, j->w, i, j->N[i], j->w->Pf + 3 * i, j->w->Qf + 3 * i);
 }
 
 /* The friction at normals N. What the carrier takes back (f0, a0f) waits
    for ensure_b: a structured iteration has it in its unit responses. */
 void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const double *N)
 {
-    for (size_t i = 0; i < sys->n; i++) joint_slip(sys, w, i, N[i], w->Pf + 3 * i, w->Qf + 3 * i);
+    slip_job j = {sys, w, N};
+    gx_par_run(w->lay.par, sys->n, slip_chunk, &j);
     w->fric_zero = 0;
     w->b_fric = 0;
 }
@@ -298,6 +326,27 @@ static int history_reserve(const struct gx_system *sys, struct gx_work *w, size_
     return 0;
 }
 
+typedef struct record_job {
+    const struct gx_system *sys;
+    const struct gx_work *w;
+    gx_history_joint *out;
+} record_job;
+
+/* The held joints of loads [i0, i1), from the chunk's first (chunk_held). */
+static GX_ALWAYS_INLINE void record_chunk(void *ctx, size_t c, size_t i0, size_t i1)
+{
+    const record_job *rj = ctx;
+    const struct gx_work *w = rj->w;
+    size_t j = w->lay.chunk_held[c];
+    for (size_t i = i0; i < i1; i++) {
+        if (!w->lay.held[i]) continue;
+        gx_history_joint *h = &rj->out[j++];
+        v3_set(h->force, w->xs + 6 * i);
+        v3_set(h->moment, w->xs + 6 * i + 3);
+        joint_friction(rj->sys, w, i, h->friction_force, h->friction_moment);
+    }
+}
+
 /* One row of friction.history: the joints' reactions and friction (or
    holding) at iteration k, and its least constraint. */
 void gx_record_iteration(const struct gx_system *sys, struct gx_work *w, int k, int has_rel, double rel)
@@ -310,14 +359,8 @@ void gx_record_iteration(const struct gx_system *sys, struct gx_work *w, int k, 
     it->relative_change = rel;
     it->min_delta_z = w->dz_valid ? w->dz : gx_min_delta_z(sys, w, NULL);
     it->joints = w->hist + (size_t)k * sys->n;
-    size_t j = 0;
-    for (size_t i = 0; i < sys->n; i++) {
-        if (!w->lay.held[i]) continue;
-        gx_history_joint *h = &it->joints[j++];
-        v3_set(h->force, w->xs + 6 * i);
-        v3_set(h->moment, w->xs + 6 * i + 3);
-        joint_friction(sys, w, i, h->friction_force, h->friction_moment);
-    }
+    record_job rj = {sys, w, it->joints};
+    gx_par_run(w->lay.par, sys->n, record_chunk, &rj);
     w->n_iter = (size_t)k + 1;
 }
 
