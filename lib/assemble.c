@@ -187,14 +187,19 @@ typedef struct resid_job {
 
 static void resid_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 {
+    /* the job's fields as locals: the stores to r could alias them */
     const resid_job *j = ctx;
+    const struct gx_system *sys = j->sys;
+    const gx_layout *L = j->L;
+    const double *q = j->q, *x = j->x, *b = j->b;
+    double *r = j->r;
     gx_resid z = {0, 0, 0, 0, 0, 0};
     for (size_t i = i0; i < i1; i++) {
-        gx_prefetch_load_rows(j->sys, j->L, i, GX_LOAD_LINE(cw));
-        int n = lay_rows(j->L, i);
-        if (n) gx_resid_load(j->sys, j->L, i, n, j->q, j->x, j->b, j->r, &z);
+        gx_prefetch_load_rows(sys, L, i, GX_LOAD_LINE(cw));
+        int n = lay_rows(L, i);
+        if (n) gx_resid_load(sys, L, i, n, q, x, b, r, &z);
     }
-    *(gx_resid *)gx_part(j->L->par, c) = z;
+    *(gx_resid *)gx_part(L->par, c) = z;
 }
 
 void gx_residual(const struct gx_system *sys, const gx_layout *L, const double *q, const double *x,

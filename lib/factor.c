@@ -458,6 +458,7 @@ static void factor_chunk(void *ctx, size_t c, size_t i0, size_t i1)
     gx_factor *F = j->F;
     const struct gx_system *sys = j->sys;
     gx_layout *L = j->L;
+    double *b = j->b;   /* a local: the stores to b and P could alias the job */
     factor_part *out = gx_part(L->par, c);
     factor_sums fs;   /* no initialiser: it would clear the partial sums' levels (41 KB) too */
     for (int k = 0; k < 6; k++) fs.s[k] = 0.0;
@@ -482,11 +483,11 @@ static void factor_chunk(void *ctx, size_t c, size_t i0, size_t i1)
             out->bad_load = i;
             return;
         }
-        if (have) finish_load(F, sys, L, &pd[cur ^ 1], j->b, &fs);
+        if (have) finish_load(F, sys, L, &pd[cur ^ 1], b, &fs);
         have = 1;
         cur ^= 1;
     }
-    if (have) finish_load(F, sys, L, &pd[cur ^ 1], j->b, &fs);
+    if (have) finish_load(F, sys, L, &pd[cur ^ 1], b, &fs);
     out->rows_end = next;
     for (int k = 0; k < 6; k++) out->s[k] = fs.s[k];
     out->r0max = fs.r0max;
@@ -910,15 +911,18 @@ typedef struct unit_job {
 static GX_ALWAYS_INLINE void unit_sum_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const unit_job *j = ctx;
+    const struct gx_system *sys = j->sys;
+    const gx_layout *L = j->L;
+    const double *N = j->N, *uh = j->uh;
     gx_psum us;
     gx_ps_init(&us, 6);
     for (size_t i = i0; i < i1; i++) {
-        if (!j->sys->loads[i].has_friction || !lay_rows(j->L, i)) continue;
-        double nn = j->N[i];
-        for (int k = 0; k < 6; k++) us.cur[k] += nn * j->uh[6 * i + k];
+        if (!sys->loads[i].has_friction || !lay_rows(L, i)) continue;
+        double nn = N[i];
+        for (int k = 0; k < 6; k++) us.cur[k] += nn * uh[6 * i + k];
         gx_ps_next(&us);
     }
-    gx_ps_total(&us, (double *)gx_part(j->L->par, c));
+    gx_ps_total(&us, (double *)gx_part(L->par, c));
 }
 
 /* x, xs at normals N (ph, uh from gx_structured_unit_response, 6 per load
@@ -959,15 +963,20 @@ typedef struct fwd_job {
 /* P_i β_i into F->pg, and the chunk's t, for the rows y. */
 static void forward_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 {
+    /* the job's fields as locals: the stores to pg could alias them */
     const fwd_job *j = ctx;
+    const gx_factor *F = j->F;
+    const struct gx_system *sys = j->sys;
     const gx_layout *L = j->L;
+    const double *y = j->y;
+    double *pg = F->pg;
     gx_psum ts;
     gx_ps_init(&ts, 6);
     for (size_t i = i0; i < i1; i++) {
-        gx_prefetch_load_rows(j->sys, L, i, GX_LOAD_LINE(dual));
+        gx_prefetch_load_rows(sys, L, i, GX_LOAD_LINE(dual));
         int n = lay_rows(L, i);
         if (!n) continue;
-        forward_load(j->F, j->sys, L, i, n, j->y + L->off[i], j->F->pg + 6 * i, ts.cur);
+        forward_load(F, sys, L, i, n, y + L->off[i], pg + 6 * i, ts.cur);
         gx_ps_next(&ts);
     }
     gx_ps_total(&ts, ((fwd_part *)gx_part(L->par, c))->ts);
@@ -977,17 +986,21 @@ static void forward_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 static void residual_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const fwd_job *j = ctx;
+    const gx_factor *F = j->F;
+    const struct gx_system *sys = j->sys;
     const gx_layout *L = j->L;
+    const double *q = j->q, *x = j->x, *b = j->b;
+    double *r = j->r, *pg = F->pg;
     fwd_part *out = gx_part(L->par, c);
     gx_resid z = {0, 0, 0, 0, 0, 0};
     gx_psum ts;
     gx_ps_init(&ts, 6);
     for (size_t i = i0; i < i1; i++) {
-        gx_prefetch_load_rows(j->sys, L, i, GX_LOAD_LINE(cw));
+        gx_prefetch_load_rows(sys, L, i, GX_LOAD_LINE(cw));
         int n = lay_rows(L, i);
         if (!n) continue;
-        gx_resid_load(j->sys, L, i, n, j->q, j->x, j->b, j->r, &z);
-        forward_load(j->F, j->sys, L, i, n, j->r + L->off[i], j->F->pg + 6 * i, ts.cur);
+        gx_resid_load(sys, L, i, n, q, x, b, r, &z);
+        forward_load(F, sys, L, i, n, r + L->off[i], pg + 6 * i, ts.cur);
         gx_ps_next(&ts);
     }
     gx_ps_total(&ts, out->ts);

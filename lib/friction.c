@@ -67,12 +67,13 @@ typedef struct change_part {
 static GX_ALWAYS_INLINE void change_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 {
     struct gx_work *w = ctx;
-    double step = 0, size = 0;
+    const double *xs = w->xs;
+    double *prev = w->xs_prev, step = 0, size = 0;
     for (size_t j = 6 * i0; j < 6 * i1; j++) {
-        double a = w->xs[j], d = a - w->xs_prev[j];
+        double a = xs[j], d = a - prev[j];
         step += d * d;
         size += a * a;
-        w->xs_prev[j] = a;
+        prev[j] = a;
     }
     change_part *p = gx_part(w->lay.par, c);
     p->step = step;

@@ -209,17 +209,22 @@ typedef struct report_job {
    written, so that one test says all are finite. */
 static void report_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 {
+    /* the job's fields as locals: the stores to the results could alias them */
     const report_job *jb = ctx;
     const struct gx_system *sys = jb->sys;
     const struct gx_work *w = jb->w;
     const double *q = w->q;
+    gx_body_motion *ml = jb->m->loads;
+    gx_joint_result *out = jb->out;
+    double *by_body = jb->by_body;
+    int pending = jb->pending;
     report_part *p = gx_part(w->lay.par, c);
     double f0[6] = {0, 0, 0, 0, 0, 0}, total = 0, sum = 0;
     gx_resid rz = {0, 0, 0, 0, 0, 0};
     size_t j = w->lay.chunk_held[c];
     for (size_t i = i0; i < i1; i++) {
         const gx_load *ld = &sys->loads[i];
-        if (jb->pending) {
+        if (pending) {
             gx_prefetch_load_rows(sys, &w->lay, i, GX_LOAD_LINE(C));
             int n = lay_rows(&w->lay, i);
             if (n) gx_resid_load(sys, &w->lay, i, n, q, w->x, w->b, NULL, &rz);
@@ -227,15 +232,15 @@ static void report_chunk(void *ctx, size_t c, size_t i0, size_t i1)
             gx_prefetch_load(sys, i, GX_LOAD_LINE(C));
         }
         const double *qi = q + 6 * (i + 1);
-        m3_mul_v(jb->m->loads[i].linear, ld->C, qi);
-        m3_mul_v(jb->m->loads[i].angular, ld->C, qi + 3);
+        m3_mul_v(ml[i].linear, ld->C, qi);
+        m3_mul_v(ml[i].angular, ld->C, qi + 3);
         double W[6];
         double z = gx_load_delta_z(ld, gx_row_wrench(w, i, W), f0);
-        if (jb->by_body) jb->by_body[i + 1] = z;
+        if (by_body) by_body[i + 1] = z;
         total += z;
         sum += qi[0] + qi[1] + qi[2] + qi[3] + qi[4] + qi[5];
         if (!w->lay.held[i]) continue;
-        gx_joint_result *r = &jb->out[j++];
+        gx_joint_result *r = &out[j++];
         fill_joint(sys, w, i, r);
         for (int k = 0; k < 3; k++) sum += r->force[k] + r->moment[k] + r->friction_force[k] + r->friction_moment[k];
     }

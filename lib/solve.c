@@ -35,15 +35,17 @@ typedef struct resp_job {
 static GX_ALWAYS_INLINE void resp_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const resp_job *j = ctx;
+    const struct gx_system *sys = j->sys;
     struct gx_work *w = j->w;
+    double *ph = w->ph, *uh = w->uh;
     (void)c;
     for (size_t i = i0; i < i1; i++) {
-        if (!j->sys->loads[i].has_friction) continue;
+        if (!sys->loads[i].has_friction) continue;
         double g[6];
-        joint_slip(j->sys, w, i, 1.0, g, g + 3);
-        gx_structured_unit_response(&w->fac, j->sys, &w->lay, i, g, w->ph + 6 * i, w->uh + 6 * i);
+        joint_slip(sys, w, i, 1.0, g, g + 3);
+        gx_structured_unit_response(&w->fac, sys, &w->lay, i, g, ph + 6 * i, uh + 6 * i);
     }
-    gx_structured_unit_solve(&w->fac, j->sys, w->uh, i0, i1);
+    gx_structured_unit_solve(&w->fac, sys, uh, i0, i1);
 }
 
 /* The structured solver's per-round response to each joint's unit friction
@@ -65,8 +67,12 @@ typedef struct slip_job {
 static GX_ALWAYS_INLINE void slip_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const slip_job *j = ctx;
+    const struct gx_system *sys = j->sys;
+    const struct gx_work *w = j->w;
+    const double *N = j->N;
+    double *Pf = w->Pf, *Qf = w->Qf;
     (void)c;
-    for (size_t i = i0; i < i1; i++) joint_slip(j->sys, j->w, i, j->N[i], j->w->Pf + 3 * i, j->w->Qf + 3 * i);
+    for (size_t i = i0; i < i1; i++) joint_slip(sys, w, i, N[i], Pf + 3 * i, Qf + 3 * i);
 }
 
 /* The friction at normals N. What the carrier takes back (f0, a0f) waits
@@ -336,14 +342,18 @@ typedef struct record_job {
 static GX_ALWAYS_INLINE void record_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const record_job *rj = ctx;
+    const struct gx_system *sys = rj->sys;
     const struct gx_work *w = rj->w;
+    const unsigned char *held = w->lay.held;
+    const double *xs = w->xs;
+    gx_history_joint *out = rj->out;
     size_t j = w->lay.chunk_held[c];
     for (size_t i = i0; i < i1; i++) {
-        if (!w->lay.held[i]) continue;
-        gx_history_joint *h = &rj->out[j++];
-        v3_set(h->force, w->xs + 6 * i);
-        v3_set(h->moment, w->xs + 6 * i + 3);
-        joint_friction(rj->sys, w, i, h->friction_force, h->friction_moment);
+        if (!held[i]) continue;
+        gx_history_joint *h = &out[j++];
+        v3_set(h->force, xs + 6 * i);
+        v3_set(h->moment, xs + 6 * i + 3);
+        joint_friction(sys, w, i, h->friction_force, h->friction_moment);
     }
 }
 
