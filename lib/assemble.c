@@ -206,7 +206,7 @@ void gx_residual(const struct gx_system *sys, const gx_layout *L, const double *
                  const double *b, double *r, gx_resid *st)
 {
     resid_job j = {sys, L, q, x, b, r};
-    gx_par_run(L->par, sys->n, resid_chunk, &j);
+    GX_PAR_RUN(L->par, sys->n, resid_chunk, &j);
     gx_resid z = {0, 0, 0, 0, 0, 0};
     for (size_t c = 0; c < gx_chunks(sys->n); c++) gx_resid_add(&z, gx_part(L->par, c));
     *st = z;

@@ -548,7 +548,7 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
         return -1;
     }
     factor_job job = {F, sys, L, b};
-    gx_par_run(L->par, sys->n, factor_chunk, &job);
+    GX_PAR_RUN(L->par, sys->n, factor_chunk, &job);
     /* ‖A‖₁ ≤ max_j Σ_k |D_jk| + s·m: row j of H𝓜₀⁻¹Hᵀ sums to at most s·|𝓜₀⁻¹h_j|,
        s = Σ_k |h_k| from this pass and m bounding |𝓜₀⁻¹h_j| elementwise: |h_j| ≤ 1
        in its linear part and ≤ max(1, |r0|) in its angular part */
@@ -802,7 +802,7 @@ static void back_run(const back_job *j, gx_chunk_fn fn, back_sums *out)
 {
     const struct gx_system *sys = j->sys;
     size_t nc = gx_chunks(sys->n);
-    gx_par_run(j->L->par, sys->n, fn, (void *)j);
+    GX_PAR_RUN(j->L->par, sys->n, fn, (void *)j);
     double d2 = 0, x2 = 0, p1 = 0, z = 0, z0f[6] = {0, 0, 0, 0, 0, 0};
     for (size_t c = 0; c < nc; c++) {
         const back_part *p = BACK_PART(j, c);
@@ -933,7 +933,7 @@ void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_
 {
     double u[6];
     unit_job uj = {sys, L, N, uh};
-    gx_par_run(L->par, sys->n, unit_sum_chunk, &uj);
+    GX_PAR_RUN(L->par, sys->n, unit_sum_chunk, &uj);
     gx_cs_sum(L->par, gx_chunks(sys->n), 0, 6, u);
     for (int k = 0; k < 6; k++) u[k] += F->u0[k];
     /* an iteration's sweep (no q̈) compiled apart from the round's last */
@@ -1013,7 +1013,7 @@ static void forward_sweep(gx_factor *F, const struct gx_system *sys, const gx_la
 {
     F->spec = GX_SPEC_NONE;
     fwd_job j = {F, sys, L, y, NULL, NULL, NULL, NULL};
-    gx_par_run(L->par, sys->n, forward_chunk, &j);
+    GX_PAR_RUN(L->par, sys->n, forward_chunk, &j);
     gx_cs_sum(L->par, gx_chunks(sys->n), offsetof(fwd_part, ts), 6, t);
 }
 
@@ -1025,7 +1025,7 @@ void gx_structured_residual(gx_factor *F, const struct gx_system *sys, const gx_
                             const double *x, const double *b, double *r, gx_resid *st)
 {
     fwd_job j = {F, sys, L, NULL, q, x, b, r};
-    gx_par_run(L->par, sys->n, residual_chunk, &j);
+    GX_PAR_RUN(L->par, sys->n, residual_chunk, &j);
     size_t nc = gx_chunks(sys->n);
     gx_cs_sum(L->par, nc, offsetof(fwd_part, ts), 6, F->tspec);
     gx_resid z = {0, 0, 0, 0, 0, 0};

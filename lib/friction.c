@@ -84,7 +84,7 @@ static GX_ALWAYS_INLINE void change_chunk(void *ctx, size_t c, size_t i0, size_t
 static int step_done(const struct gx_system *sys, struct gx_work *w, int k, double *steps, run *out)
 {
     double step = 0, size = 0;
-    gx_par_run(w->lay.par, sys->n, change_chunk, w);
+    GX_PAR_RUN(w->lay.par, sys->n, change_chunk, w);
     for (size_t c = 0; c < gx_chunks(sys->n); c++) {
         const change_part *p = gx_part(w->lay.par, c);
         step += p->step;

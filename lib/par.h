@@ -45,12 +45,14 @@ void gx_par_set_threads(gx_par *p, unsigned asked, size_t n_loads);
 /* fn on every chunk of n_loads loads, on up to p->threads threads; returns
    once all are done. Where workers cannot be started it runs them all here. */
 void gx_par_chunks(gx_par *p, size_t n_loads, gx_chunk_fn fn, void *ctx);
-/* The same; one chunk is a plain call (the Soyuz-like solve makes five). */
-static inline void gx_par_run(gx_par *p, size_t n_loads, gx_chunk_fn fn, void *ctx)
-{
-    if (n_loads <= GX_CHUNK) fn(ctx, 0, 0, n_loads);
-    else gx_par_chunks(p, n_loads, fn, ctx);
-}
+/* The same; one chunk is a plain call (the Soyuz-like solve makes five), a
+   direct one where fn names a function, which may then be inlined there
+   (a macro: through a pointer, an unoptimised build could not). */
+#define GX_PAR_RUN(p, n_loads, fn, ctx)                           \
+    do {                                                          \
+        if ((n_loads) <= GX_CHUNK) (fn)((ctx), 0, 0, (n_loads));  \
+        else gx_par_chunks((p), (n_loads), (fn), (ctx));          \
+    } while (0)
 /* The threads the sweeps run on: p->threads, or fewer where workers failed to start. */
 unsigned gx_par_used(const gx_par *p);
 void gx_par_free(gx_par *p);

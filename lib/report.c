@@ -260,7 +260,7 @@ static size_t report_pass(const struct gx_system *sys, struct gx_work *w, gx_joi
     v3_set(m->carrier.linear, q);
     v3_set(m->carrier.angular, q + 3);
     report_job jb = {sys, w, out, m, by_body, w->res_pending};
-    gx_par_run(w->lay.par, sys->n, report_chunk, &jb);
+    GX_PAR_RUN(w->lay.par, sys->n, report_chunk, &jb);
     double f0[6] = {0, 0, 0, 0, 0, 0}, total = 0, sum = 0;
     gx_resid rz = {0, 0, 0, 0, 0, 0};
     size_t nc = gx_chunks(sys->n);

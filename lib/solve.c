@@ -54,7 +54,7 @@ static void unit_responses(const struct gx_system *sys, struct gx_work *w)
 {
     if (w->resp_valid) return;
     resp_job j = {sys, w};
-    gx_par_run(w->lay.par, sys->n, resp_chunk, &j);
+    GX_PAR_RUN(w->lay.par, sys->n, resp_chunk, &j);
     w->resp_valid = 1;
 }
 
@@ -80,7 +80,7 @@ static GX_ALWAYS_INLINE void slip_chunk(void *ctx, size_t c, size_t i0, size_t i
 void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const double *N)
 {
     slip_job j = {sys, w, N};
-    gx_par_run(w->lay.par, sys->n, slip_chunk, &j);
+    GX_PAR_RUN(w->lay.par, sys->n, slip_chunk, &j);
     w->fric_zero = 0;
     w->b_fric = 0;
 }
@@ -370,7 +370,7 @@ void gx_record_iteration(const struct gx_system *sys, struct gx_work *w, int k, 
     it->min_delta_z = w->dz_valid ? w->dz : gx_min_delta_z(sys, w, NULL);
     it->joints = w->hist + (size_t)k * sys->n;
     record_job rj = {sys, w, it->joints};
-    gx_par_run(w->lay.par, sys->n, record_chunk, &rj);
+    GX_PAR_RUN(w->lay.par, sys->n, record_chunk, &rj);
     w->n_iter = (size_t)k + 1;
 }
 
