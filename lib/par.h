@@ -11,11 +11,15 @@
 #include <stddef.h>
 
 /* GX_PS_BLOCK (16) times a power of two: a chunk is a whole subtree of the
-   pairwise sums (gx_cs_sum). 4,096 loads are 0.25 s / 245 at 10⁶ loads, a
-   few hundred microseconds of work to share out, against ~1 µs to claim one. */
+   pairwise sums (gx_cs_sum). A chunk of 4,096 loads is ~0.3 ms of a sweep
+   (245 chunks at 10⁶ loads), against a compare-and-swap to claim it. The
+   size fixes the answers' last bits, for every number of threads. */
 #define GX_CHUNK 4096
 /* Systems below this many loads solve on the calling thread whatever the
-   option: a sweep there is shorter than two threads take to meet. */
+   option. At 16,384 loads (four chunks a sweep) two threads take 0.63–1.09
+   of one thread's time, by the host's phase: when it stalls the second core
+   the caller waits for the chunk the worker holds, and fewer chunks leave
+   less to balance. */
 #define GX_PAR_MIN 16384
 /* Each chunk's partial sums, in a slot of their own cache lines. */
 #define GX_PART_BYTES 512
