@@ -33,9 +33,8 @@ static void chunk_starts(gx_layout *L, const struct gx_system *sys)
     for (size_t c = 0; c < nc; c++) {
         L->chunk_row[c] = rows;
         L->chunk_held[c] = held;
-        size_t e = (c + 1) * GX_CHUNK < n ? (c + 1) * GX_CHUNK : n;
         unsigned r = 0, h = 0;
-        for (size_t i = c * GX_CHUNK; i < e; i++) {
+        for (size_t i = c * GX_CHUNK; i < gx_chunk_end(n, c); i++) {
             unsigned k = ro[i], hi = L->held[i];
             h += hi;
             r += hi * (k & 7u) + L->stick_v[i] * (k >> 3 & 3u) + L->stick_w[i] * (k >> 5);

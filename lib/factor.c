@@ -678,7 +678,7 @@ typedef struct back_job {
    with ‖dx‖², ‖x‖²; N_i p̂_i only on loads with friction, when N is given),
    and what follows from x in the same sweep: every joint's R, M (xs), the
    accelerations q̈ unless q is NULL (a friction iteration needs only the
-   joints; the carrier's waits for back_finish), and with dz the least
+   joints; the carrier's waits for back_run), and with dz the least
    constraint min ΔZ as gx_min_delta_z has it (the history's, at no sweep of
    its own), and with p0 (q̈ given) a refinement step's first sweep on the
    rows' residual at the carrier's acceleration p0, into pgs and the part's
@@ -746,8 +746,9 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
 
 #define BACK_PART(j, c) ((back_part *)gx_part((j)->L->par, (c)))
 
-/* The back sweeps, one per use: inlined where a system is one chunk
-   (gx_par_run), called by the workers otherwise. */
+/* The back sweeps, one function per use (GCC's inlining budget is per
+   function: with several sweeps in one it left pmv and gx_wrench out of
+   line), called by back_run for a single chunk and by the workers. */
 static void back_spec_probe(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
@@ -1163,8 +1164,7 @@ static double unit_probe(const gx_factor *F, const struct gx_system *sys, const 
     double s = 0;
     for (size_t c = 0; c < gx_chunks(sys->n); c++) {
         double sc = 0;
-        size_t e = (c + 1) * GX_CHUNK < sys->n ? (c + 1) * GX_CHUNK : sys->n;
-        for (size_t l = c * GX_CHUNK; l < e; l++) {
+        for (size_t l = c * GX_CHUNK; l < gx_chunk_end(sys->n, c); l++) {
             int nl = lay_rows(L, l);
             if (nl) sc = probe_load(F, sys, L, &pc, l, nl, sc);
         }

@@ -43,7 +43,7 @@ typedef struct gx_pool {
 static void chunk_bounds(size_t n, size_t c, size_t *i0, size_t *i1)
 {
     *i0 = c * GX_CHUNK;
-    *i1 = *i0 + GX_CHUNK < n ? *i0 + GX_CHUNK : n;
+    *i1 = gx_chunk_end(n, c);
 }
 
 /* Claims and runs chunks of generation g until none is left. */

@@ -38,6 +38,12 @@ typedef void (*gx_chunk_fn)(void *ctx, size_t c, size_t i0, size_t i1);
 
 static inline size_t gx_chunks(size_t n_loads) { return n_loads ? (n_loads + GX_CHUNK - 1) / GX_CHUNK : 1; }
 
+/* One past chunk c's last load; it starts at c * GX_CHUNK. */
+static inline size_t gx_chunk_end(size_t n_loads, size_t c)
+{
+    return (c + 1) * GX_CHUNK < n_loads ? (c + 1) * GX_CHUNK : n_loads;
+}
+
 /* Chunk c's slot (par->parts holds gx_chunks(n) of them: gx_par_reserve). */
 static inline void *gx_part(const gx_par *p, size_t c) { return p->parts + c * GX_PART_BYTES; }
 

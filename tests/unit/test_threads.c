@@ -182,8 +182,7 @@ static void test_chunked_pairwise_sums_are_the_single_pass(void **state)
         for (size_t c = 0; c < nc; c++) {
             gx_psum p;
             gx_ps_init(&p, 6);
-            size_t e = (c + 1) * GX_CHUNK < n ? (c + 1) * GX_CHUNK : n;
-            for (size_t i = c * GX_CHUNK; i < e; i++) {
+            for (size_t i = c * GX_CHUNK; i < gx_chunk_end(n, c); i++) {
                 for (int k = 0; k < 6; k++) {
                     p.cur[k] += v[6 * i + k];
                     all.cur[k] += v[6 * i + k];
