@@ -157,7 +157,8 @@ typedef struct gx_options {
     int include_matrix;             /* return A and b */
     /* Threads one structured solve may share its sweeps over the loads with:
        1 (default) or 0 the caller's alone; GX_THREADS_AUTO as many as the CPUs
-       this process may use; at most GX_THREADS_MAX. Systems under 16,384 loads solve on
+       this process may use (counted once, at the first solve that asks);
+       at most GX_THREADS_MAX. Systems under 256 loads solve on
        the caller's thread.
        The answers are the same to the bit whatever the number. Workers start
        at the first solve that uses them and stay with the gx_solution, idle,

@@ -19,13 +19,16 @@ int gx_is_axes(const double (*e)[3])
 /* Where each chunk of loads (par.h) starts among the rows and the held
    joints, so that the sweeps can lay out and report the chunks in any order:
    from bytes alone (rows_of), 5 MB at 10⁶ loads. The entry past the last
-   chunk bounds its rows (gx_layout_load); the totals are the sweeps' own. */
+   chunk bounds its rows (gx_layout_load); the totals are the sweeps' own.
+   On one thread the chunks are laid out in order, each from where the one
+   before ended (factor_chunk, gx_layout_rows): nothing to count (23
+   instructions a load, 1 % of a solve). */
 static void chunk_starts(gx_layout *L, const struct gx_system *sys)
 {
     size_t n = sys->n, nc = gx_chunks(n), rows = 0, held = 0;
     L->chunk_row[0] = L->chunk_held[0] = 0;
-    if (nc == 1) {
-        /* one chunk lays out and reports every load: nothing to count */
+    L->in_order = nc == 1 || L->par->threads <= 1;
+    if (L->in_order) {
         L->chunk_row[1] = L->chunk_held[1] = SIZE_MAX;
         return;
     }
@@ -34,7 +37,7 @@ static void chunk_starts(gx_layout *L, const struct gx_system *sys)
         L->chunk_row[c] = rows;
         L->chunk_held[c] = held;
         unsigned r = 0, h = 0;
-        for (size_t i = c * GX_CHUNK; i < gx_chunk_end(n, c); i++) {
+        for (size_t i = gx_chunk_start(n, c); i < gx_chunk_end(n, c); i++) {
             unsigned k = ro[i], hi = L->held[i];
             h += hi;
             r += hi * (k & 7u) + L->stick_v[i] * (k >> 3 & 3u) + L->stick_w[i] * (k >> 5);
@@ -116,8 +119,15 @@ size_t gx_layout_load(gx_layout *L, const struct gx_system *sys, size_t i, size_
 /* Every load's rows by the marks (the dense solver forms A from them first). */
 size_t gx_layout_rows(gx_layout *L, const struct gx_system *sys)
 {
-    size_t r = 0;
-    for (size_t i = 0; i < sys->n; i++) r = gx_layout_load(L, sys, i, r, (size_t)-1);
+    size_t r = 0, held = 0, n = sys->n;
+    for (size_t c = 0; c < gx_chunks(n); c++) {
+        L->chunk_row[c] = r;
+        L->chunk_held[c] = held;
+        for (size_t i = gx_chunk_start(n, c); i < gx_chunk_end(n, c); i++) {
+            r = gx_layout_load(L, sys, i, r, SIZE_MAX);
+            held += L->held[i];
+        }
+    }
     return L->n_rows = r;
 }
 

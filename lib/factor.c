@@ -448,6 +448,13 @@ typedef struct factor_job {
     double *b;
 } factor_job;
 
+/* On one thread (L->in_order) where the next chunk starts. */
+static inline void chunk_laid_out(gx_layout *L, size_t c, size_t next, size_t held)
+{
+    L->chunk_row[c + 1] = next;
+    L->chunk_held[c + 1] = L->chunk_held[c] + held;
+}
+
 /* The loads [i0, i1) of chunk c: their rows laid out from the chunk's first
    (gx_layout_marks found it), P_i, and their sums. Software-pipelined: load
    i's articulation, whose pivots are a chain of square roots and divisions,
@@ -471,16 +478,20 @@ static void factor_chunk(void *ctx, size_t c, size_t i0, size_t i1)
     out->bad = 0;
     pending pd[2];
     int cur = 0, have = 0;
-    size_t next = L->chunk_row[c], end = L->chunk_row[c + 1];
+    int in_order = L->in_order;
+    size_t next = L->chunk_row[c], end = in_order ? SIZE_MAX : L->chunk_row[c + 1], held = 0;
     for (size_t i = i0; i < i1; i++) {
         gx_prefetch_load(sys, i, GX_LOAD_LINE(Bw));
         next = gx_layout_load(L, sys, i, next, end);
+        held += L->held[i];
         int n = lay_rows(L, i);
         if (!n) continue;
         int bad = articulate_load(F, sys, L, i, n, &pd[cur]);
         if (bad) {
             out->bad = bad;
             out->bad_load = i;
+            /* the chunks after this one still run, from a row of this one's */
+            if (in_order) chunk_laid_out(L, c, next, held);
             return;
         }
         if (have) finish_load(F, sys, L, &pd[cur ^ 1], b, &fs);
@@ -489,6 +500,7 @@ static void factor_chunk(void *ctx, size_t c, size_t i0, size_t i1)
     }
     if (have) finish_load(F, sys, L, &pd[cur ^ 1], b, &fs);
     out->rows_end = next;
+    if (in_order) chunk_laid_out(L, c, next, held);
     for (int k = 0; k < 6; k++) out->s[k] = fs.s[k];
     out->r0max = fs.r0max;
     out->anorm = fs.anorm;
@@ -1164,7 +1176,7 @@ static double unit_probe(const gx_factor *F, const struct gx_system *sys, const 
     double s = 0;
     for (size_t c = 0; c < gx_chunks(sys->n); c++) {
         double sc = 0;
-        for (size_t l = c * GX_CHUNK; l < gx_chunk_end(sys->n, c); l++) {
+        for (size_t l = gx_chunk_start(sys->n, c); l < gx_chunk_end(sys->n, c); l++) {
             int nl = lay_rows(L, l);
             if (nl) sc = probe_load(F, sys, L, &pc, l, nl, sc);
         }

@@ -122,6 +122,7 @@ typedef struct gx_layout {
     double (*ed)[3];            /* their dual basis, per joint group; only for loads with ld->dual */
     size_t *chunk_row;          /* per chunk (par.h): its first row; past the last, a bound */
     size_t *chunk_held;         /* the same: the held joints before it */
+    int in_order;               /* one thread: each chunk's entries are set by the one before (factor_chunk) */
     gx_par *par;                /* the work's: the threads its sweeps run on */
 } gx_layout;
 

@@ -42,7 +42,7 @@ typedef struct gx_pool {
 
 static void chunk_bounds(size_t n, size_t c, size_t *i0, size_t *i1)
 {
-    *i0 = c * GX_CHUNK;
+    *i0 = gx_chunk_start(n, c);
     *i1 = gx_chunk_end(n, c);
 }
 
@@ -175,20 +175,27 @@ void gx_cs_sum_chunks(const gx_par *par, size_t nc, size_t off, int n, double *o
             for (int j = 0; j < n; j++) out[j] += lvl[k][j];
 }
 
+/* Read once a process: sysconf reads a file under /sys, which cost a
+   256-load solve on "auto" a third of its time when asked at each one. */
 unsigned gx_cpus(void)
 {
+    static atomic_uint cached;
+    unsigned c = atomic_load_explicit(&cached, memory_order_relaxed);
+    if (c) return c;
     long n = sysconf(_SC_NPROCESSORS_ONLN);
     cpu_set_t set;
     if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0 && CPU_COUNT(&set) < n)
         n = CPU_COUNT(&set);
-    return n < 1 ? 1u : (unsigned long)n > GX_THREADS_MAX ? GX_THREADS_MAX : (unsigned)n;
+    c = n < 1 ? 1u : (unsigned long)n > GX_THREADS_MAX ? GX_THREADS_MAX : (unsigned)n;
+    atomic_store_explicit(&cached, c, memory_order_relaxed);
+    return c;
 }
 
 void gx_par_set_threads(gx_par *p, unsigned asked, size_t n)
 {
+    if (n < GX_PAR_MIN) { p->threads = 1; return; }
     unsigned t = asked == GX_THREADS_AUTO ? gx_cpus() : asked ? asked : 1;
-    if (t > GX_THREADS_MAX) t = GX_THREADS_MAX;
-    p->threads = n >= GX_PAR_MIN ? t : 1;
+    p->threads = t > GX_THREADS_MAX ? GX_THREADS_MAX : t;
 }
 
 int gx_par_reserve(gx_par *p, size_t n)

@@ -1,7 +1,7 @@
 /* The sweeps over the loads in chunks, on one thread or several. Every sweep
-   sums per chunk of GX_CHUNK loads and then over the chunks in their order,
+   sums per chunk (gx_chunk_loads) and then over the chunks in their order,
    whichever thread ran which chunk: so the answers are the same to the bit
-   for any number of threads, and for systems of at most GX_CHUNK loads the
+   for any number of threads, and for systems of at most GX_CHUNK_MIN loads the
    same as one pass over them all. */
 #ifndef GX_PAR_H
 #define GX_PAR_H
@@ -10,17 +10,21 @@
 
 #include <stddef.h>
 
-/* GX_PS_BLOCK (16) times a power of two: a chunk is a whole subtree of the
+/* The loads of a chunk: a power of two from GX_CHUNK_MIN to GX_CHUNK_MAX, the
+   largest that leaves a sweep GX_CHUNKS_WANTED chunks (so from 65,536 loads
+   4,096), for a thread that stalls holds up the others by at most a chunk.
+   Each is GX_PS_BLOCK (16) times a power of two: a whole subtree of the
    pairwise sums (gx_cs_sum). A chunk of 4,096 loads is ~0.3 ms of a sweep
-   (245 chunks at 10⁶ loads), against a compare-and-swap to claim it. The
-   size fixes the answers' last bits, for every number of threads. */
-#define GX_CHUNK 4096
-/* Systems below this many loads solve on the calling thread whatever the
-   option. At 16,384 loads (four chunks a sweep) two threads take 0.63–1.09
-   of one thread's time, by the host's phase: when it stalls the second core
-   the caller waits for the chunk the worker holds, and fewer chunks leave
-   less to balance. */
-#define GX_PAR_MIN 16384
+   (245 chunks at 10⁶ loads); chunks of 128 there cost 4 % on one thread and
+   18 % on two (the chunks' own sums, 7,813 a sweep), so the size grows with
+   the system. It is fixed by the number of loads alone: it fixes the
+   answers' last bits, the same for every number of threads. */
+#define GX_CHUNK_MIN 128
+#define GX_CHUNK_MAX 4096
+#define GX_CHUNKS_WANTED 16
+/* Systems below this many loads (two chunks) solve on the calling thread
+   whatever the option. */
+#define GX_PAR_MIN (2 * GX_CHUNK_MIN)
 /* Each chunk's partial sums, in a slot of their own cache lines. */
 #define GX_PART_BYTES 512
 
@@ -36,19 +40,32 @@ typedef struct gx_par {
 /* One chunk's work: loads [i0, i1) of chunk c. */
 typedef void (*gx_chunk_fn)(void *ctx, size_t c, size_t i0, size_t i1);
 
-static inline size_t gx_chunks(size_t n_loads) { return n_loads ? (n_loads + GX_CHUNK - 1) / GX_CHUNK : 1; }
+static inline size_t gx_chunk_loads(size_t n_loads)
+{
+    size_t k = GX_CHUNK_MAX;
+    while (k > GX_CHUNK_MIN && GX_CHUNKS_WANTED * k > n_loads) k >>= 1;
+    return k;
+}
 
-/* One past chunk c's last load; it starts at c * GX_CHUNK. */
+static inline size_t gx_chunks(size_t n_loads)
+{
+    size_t k = gx_chunk_loads(n_loads);
+    return n_loads ? (n_loads + k - 1) / k : 1;
+}
+
+/* Chunk c's first load, and one past its last. */
+static inline size_t gx_chunk_start(size_t n_loads, size_t c) { return c * gx_chunk_loads(n_loads); }
 static inline size_t gx_chunk_end(size_t n_loads, size_t c)
 {
-    return (c + 1) * GX_CHUNK < n_loads ? (c + 1) * GX_CHUNK : n_loads;
+    size_t e = (c + 1) * gx_chunk_loads(n_loads);
+    return e < n_loads ? e : n_loads;
 }
 
 /* Chunk c's slot (par->parts holds gx_chunks(n) of them: gx_par_reserve). */
 static inline void *gx_part(const gx_par *p, size_t c) { return p->parts + c * GX_PART_BYTES; }
 
 int gx_par_reserve(gx_par *p, size_t n_loads);
-/* The CPUs this process may use (at most GX_THREADS_MAX). */
+/* The CPUs this process may use (at most GX_THREADS_MAX), as they were at the first call. */
 unsigned gx_cpus(void);
 /* threads asked by the options (gx_options.threads), for a system of n_loads. */
 void gx_par_set_threads(gx_par *p, unsigned asked, size_t n_loads);
@@ -60,7 +77,7 @@ void gx_par_chunks(gx_par *p, size_t n_loads, gx_chunk_fn fn, void *ctx);
    (a macro: through a pointer, an unoptimised build could not). */
 #define GX_PAR_RUN(p, n_loads, fn, ctx)                           \
     do {                                                          \
-        if ((n_loads) <= GX_CHUNK) (fn)((ctx), 0, 0, (n_loads));  \
+        if ((n_loads) <= GX_CHUNK_MIN) (fn)((ctx), 0, 0, (n_loads)); \
         else gx_par_chunks((p), (n_loads), (fn), (ctx));          \
     } while (0)
 /* The threads the sweeps run on: p->threads, or fewer where workers failed to start. */

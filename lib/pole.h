@@ -60,7 +60,7 @@ static inline void gx_ps_total(const gx_psum *p, double *out)
 /* A sum over the chunks of a sweep (par.h): each chunk's gx_ps_total, at
    offset off of its slot, joins a binary counter in the chunks' order as a
    block joins gx_psum's, the last chunk's taking the place of the block in
-   progress. A chunk of GX_CHUNK loads that each took one gx_ps_next is a
+   progress. A chunk (gx_chunk_loads) of loads that each took one gx_ps_next is a
    whole subtree of gx_psum's, so where every load takes one (the carrier's
    acceleration, say) the sum is to the bit the one of a single pass over
    all the loads. Either way it does not depend on the threads. */

@@ -40,7 +40,7 @@ static const opt OPTS[] = {
     {"--solver-threads", "GAUSSRX_SOLVER_THREADS", OPT_UINT, OFF(solver_threads), 1, 1024, "N",
      "threads solving the cases of batches"},
     {"--threads-per-solve", "GAUSSRX_THREADS_PER_SOLVE", OPT_UINT, OFF(threads_per_solve), 1, 64, "N",
-     "most threads one solve may share its sweeps with, when its options.threads asks (16,384 loads and up)"},
+     "most threads one solve may share its sweeps with, when its options.threads asks (256 loads and up)"},
     {"--batch-queue", "GAUSSRX_BATCH_QUEUE", OPT_UINT, OFF(batch_queue), 1, 1000000, "N",
      "batches waiting for a solver thread; more are refused with 503"},
     {"--max-body", "GAUSSRX_MAX_BODY", OPT_SIZE, OFF(max_body), 1, 1ull << 40, "BYTES",

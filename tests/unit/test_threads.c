@@ -1,5 +1,5 @@
 /* options.threads (lib/par.c): a structured solve shares its sweeps over the
-   loads out in chunks of GX_CHUNK loads and sums chunk by chunk in order, so
+   loads out in chunks (gx_chunk_loads) and sums chunk by chunk in order, so
    its answers must not depend on the number of threads, to the bit: every
    reported number of the solution, friction history and separation
    included, on 1, 2 and 3 threads, on systems past GX_PAR_MIN and past
@@ -138,10 +138,13 @@ static void test_the_answers_do_not_depend_on_the_threads(void **state)
 {
     (void)state;
     static const case_def cases[] = {
-        {11, GX_PAR_MIN + 1000, 0.0, 0},
-        {12, GX_SPEC_MIN + 3 * GX_CHUNK + 17, 0.0, 0},
-        {13, GX_PAR_MIN + 123, 0.3, 0},
-        {14, GX_PAR_MIN + GX_CHUNK, 0.0, 7},
+        {15, GX_PAR_MIN, 0.0, 0},
+        {16, 1000, 0.3, 0},
+        {17, 2500, 0.0, 3},
+        {11, 16384 + 1000, 0.0, 0},
+        {12, GX_SPEC_MIN + 3 * GX_CHUNK_MAX + 17, 0.0, 0},
+        {13, 16384 + 123, 0.3, 0},
+        {14, 16384 + GX_CHUNK_MAX, 0.0, 7},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) threads_agree(&cases[k]);
 }
@@ -163,14 +166,51 @@ static void test_small_systems_stay_on_one_thread(void **state)
     tl_system_def_free(&def);
 }
 
+/* A joint block that cannot be factored in a middle chunk: the solve is
+   refused at the first such load whatever the threads, the chunks after it
+   still laid out within the rows (on one thread each chunk starts where the
+   one before stopped), and the solution serves the next system. */
+static void test_a_bad_block_in_a_middle_chunk_is_refused(void **state)
+{
+    (void)state;
+    gx_system_def def;
+    tl_random_system(21, 300, NULL, &def);
+    def.options.solver = GX_SOLVER_STRUCTURED;
+    for (unsigned t = 1; t <= 2; t++) {
+        def.options.threads = t;
+        gx_system *good = tl_system_new_ok(&def);
+        gx_system *sys = tl_system_new_ok(&def);
+        size_t first = SIZE_MAX;
+        for (size_t i = 150; i < sys->n; i++) {
+            gx_load *ld = &sys->loads[i];
+            ld->m = ld->I[0] = ld->I[4] = NAN;   /* the block's pivots: not finite */
+            if (first == SIZE_MAX && ld->nfv + ld->nfw > 0) first = i;
+        }
+        assert_true(first != SIZE_MAX);
+        gx_solution *sol = gx_solution_new();
+        gx_error err;
+        assert_int_equal(gx_solve(sys, sol, &err), GX_ILL_CONDITIONED);
+        char ptr[64];
+        snprintf(ptr, sizeof ptr, "/loads/%zu/joint", first);
+        if (strcmp(err.pointer, ptr)) fail_msg("refused at %s (%s), not %s", err.pointer, err.message, ptr);
+        tl_solve_ok(good, sol);
+        assert_int_equal(sol->n_joints, 300);
+        gx_solution_free(sol);
+        gx_system_free(sys);
+        gx_system_free(good);
+    }
+    tl_system_def_free(&def);
+}
+
 /* gx_cs_sum over chunks of gx_psum totals against gx_psum over every term at once. */
 static void test_chunked_pairwise_sums_are_the_single_pass(void **state)
 {
     (void)state;
     tl_rng r;
     tl_rng_seed(&r, 77);
-    static const size_t sizes[] = {1, GX_CHUNK - 1, GX_CHUNK, GX_CHUNK + 1, 5 * GX_CHUNK, 11 * GX_CHUNK + 333,
-                                   64 * GX_CHUNK + 5};
+    static const size_t sizes[] = {1, GX_CHUNK_MIN - 1, GX_CHUNK_MIN, GX_CHUNK_MIN + 1, 1000, 4096, 5000,
+                                   GX_CHUNKS_WANTED * GX_CHUNK_MAX - 1, GX_CHUNKS_WANTED * GX_CHUNK_MAX,
+                                   11 * GX_CHUNK_MAX + 333, 64 * GX_CHUNK_MAX + 5};
     for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
         size_t n = sizes[s], nc = gx_chunks(n);
         double *v = malloc(6 * n * sizeof *v);
@@ -182,7 +222,7 @@ static void test_chunked_pairwise_sums_are_the_single_pass(void **state)
         for (size_t c = 0; c < nc; c++) {
             gx_psum p;
             gx_ps_init(&p, 6);
-            for (size_t i = c * GX_CHUNK; i < gx_chunk_end(n, c); i++) {
+            for (size_t i = gx_chunk_start(n, c); i < gx_chunk_end(n, c); i++) {
                 for (int k = 0; k < 6; k++) {
                     p.cur[k] += v[6 * i + k];
                     all.cur[k] += v[6 * i + k];
@@ -201,12 +241,45 @@ static void test_chunked_pairwise_sums_are_the_single_pass(void **state)
     }
 }
 
+/* The chunks cover the loads in order, each a power of two of loads from
+   GX_CHUNK_MIN to GX_CHUNK_MAX and a multiple of GX_PS_BLOCK (a subtree of
+   the pairwise sums), GX_CHUNKS_WANTED of them or more where they are larger
+   than the least, and no larger chunk would leave that many. */
+static void test_the_chunks_grow_with_the_system(void **state)
+{
+    (void)state;
+    static const size_t sizes[] = {1, 127, 128, 129, 255, 256, 1000, 2048, 2049, 4096, 16383, 16384, 30000,
+                                   65535, 65536, 65537, 1000000};
+    for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
+        size_t n = sizes[s], k = gx_chunk_loads(n), nc = gx_chunks(n);
+        assert_true(k >= GX_CHUNK_MIN && k <= GX_CHUNK_MAX);
+        assert_int_equal(k & (k - 1), 0);
+        assert_int_equal(k % GX_PS_BLOCK, 0);
+        if (k > GX_CHUNK_MIN) assert_true(n >= GX_CHUNKS_WANTED * k);
+        if (k < GX_CHUNK_MAX) assert_true(n < GX_CHUNKS_WANTED * 2 * k);
+        assert_int_equal(nc, n <= GX_CHUNK_MIN ? 1 : (n + k - 1) / k);
+        size_t next = 0;
+        for (size_t c = 0; c < nc; c++) {
+            assert_int_equal(gx_chunk_start(n, c), next);
+            next = gx_chunk_end(n, c);
+            assert_true(next > gx_chunk_start(n, c) || n == 0);
+        }
+        assert_int_equal(next, n);
+    }
+    assert_int_equal(gx_chunk_loads(256), 128);
+    assert_int_equal(gx_chunk_loads(4096), 256);
+    assert_int_equal(gx_chunk_loads(16384), 1024);
+    assert_int_equal(gx_chunk_loads(1000000), 4096);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_the_answers_do_not_depend_on_the_threads),
         cmocka_unit_test(test_small_systems_stay_on_one_thread),
         cmocka_unit_test(test_chunked_pairwise_sums_are_the_single_pass),
+        cmocka_unit_test(test_the_chunks_grow_with_the_system),
+        cmocka_unit_test(test_a_bad_block_in_a_middle_chunk_is_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
