@@ -286,7 +286,7 @@ static row measure(size_t L, int with_dense, int reps, double min_s)
     r.bytes_per_load = (double)(heap_in_use() - h0) / (double)L;
     gx_solution_free(sol);
     gx_system_free(sys);
-    if (L >= 16384) {
+    if (L >= 256) {   /* below, a solve stays on one thread whatever the option (lib/par.h) */
         d.options.threads = GX_THREADS_AUTO;
         sys = gx_system_new(&d, &err);
         sol = gx_solution_new();
@@ -412,6 +412,23 @@ static void soyuz_friction(const char *path)
     gx_solution_free(sol);
 }
 
+/* The fitted exponent of the structured time over L >= 256, on one thread
+   or (par) on every CPU. */
+static void print_exponent(const row *rows, int nr, int par)
+{
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int m = 0;
+    for (int k = 0; k < nr; k++) {
+        double t = par ? rows[k].t_par : rows[k].t_struct;
+        if (rows[k].L < 256 || isnan(t)) continue;
+        double x = log((double)rows[k].L), y = log(t);
+        sx += x; sy += y; sxx += x * x; sxy += x * y; m++;
+    }
+    if (m >= 2)
+        printf("structured time ~ L^%.3f over L >= 256 (%s)\n", (m * sxy - sx * sy) / (m * sxx - sx * sx),
+               par ? "all CPUs" : "one thread");
+}
+
 int main(int argc, char **argv)
 {
     size_t max_loads = 1000000;
@@ -489,8 +506,8 @@ int main(int argc, char **argv)
     }
     static const size_t sizes[] = {1, 4, 16, 64, 256, 1024, 4096, 16384, 65536, 262144, 1000000};
     printf("gaussrx %s bench: medians of repeated runs in one process (seconds per solve)\n", GX_VERSION);
-    printf("%9s %12s %12s %10s %10s %12s %10s %12s %10s %16s %8s\n", "L", "dense", "structured", "dense/str",
-           "us/load", "5 friction", "B/load", "simbody", "simb/str", "all CPUs", "speedup");
+    printf("%9s %12s %12s %10s %10s %12s %10s %12s %10s %16s %8s %8s\n", "L", "dense", "structured", "dense/str",
+           "us/load", "5 friction", "B/load", "simbody", "simb/str", "all CPUs", "speedup", "us/load");
     row rows[16];
     int nr = 0;
     for (size_t k = 0; k < sizeof sizes / sizeof *sizes && sizes[k] <= max_loads; k++) {
@@ -499,10 +516,12 @@ int main(int argc, char **argv)
         int reps = L >= 65536 ? 5 : 11;
         row r = measure(L, dense, reps, L >= 65536 ? 0.0 : (quick ? 0.002 : 0.01));
         rows[nr++] = r;
-        char dstr[16] = "-", ratio[16] = "-", sstr[16] = "-", sratio[16] = "-", pstr[24] = "-", pratio[16] = "-";
+        char dstr[16] = "-", ratio[16] = "-", sstr[16] = "-", sratio[16] = "-", pstr[24] = "-", pratio[16] = "-",
+             pload[16] = "-";
         if (!isnan(r.t_par)) {
             snprintf(pstr, sizeof pstr, "%.3e (%d)", r.t_par, r.par_threads);
             snprintf(pratio, sizeof pratio, "%.2f", r.t_struct / r.t_par);
+            snprintf(pload, sizeof pload, "%.4f", 1e6 * r.t_par / (double)L);
         }
         if (!isnan(r.t_dense)) {
             snprintf(dstr, sizeof dstr, "%.3e", r.t_dense);
@@ -512,19 +531,12 @@ int main(int argc, char **argv)
             snprintf(sstr, sizeof sstr, "%.3e", r.t_simbody);
             snprintf(sratio, sizeof sratio, "%.1f", r.t_simbody / r.t_struct);
         }
-        printf("%9zu %12s %12.3e %10s %10.4f %12.3e %10.0f %12s %10s %16s %8s\n", L, dstr, r.t_struct, ratio,
-               1e6 * r.t_struct / (double)L, r.t_fric, r.bytes_per_load, sstr, sratio, pstr, pratio);
+        printf("%9zu %12s %12.3e %10s %10.4f %12.3e %10.0f %12s %10s %16s %8s %8s\n", L, dstr, r.t_struct, ratio,
+               1e6 * r.t_struct / (double)L, r.t_fric, r.bytes_per_load, sstr, sratio, pstr, pratio, pload);
         fflush(stdout);
     }
-    /* fitted exponent of the structured time over L >= 256 */
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    int m = 0;
-    for (int k = 0; k < nr; k++)
-        if (rows[k].L >= 256) {
-            double x = log((double)rows[k].L), y = log(rows[k].t_struct);
-            sx += x; sy += y; sxx += x * x; sxy += x * y; m++;
-        }
-    if (m >= 2) printf("structured time ~ L^%.3f over L >= 256 (one thread)\n", (m * sxy - sx * sy) / (m * sxx - sx * sx));
+    print_exponent(rows, nr, 0);
+    print_exponent(rows, nr, 1);
     soyuz_shares(soyuz);
     soyuz_friction(soyuz);
     return 0;
