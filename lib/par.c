@@ -1,7 +1,7 @@
 /* A pool of worker threads for the sweeps over the loads (par.h). The caller
-   runs chunks too; the workers claim chunks from one counter tagged with the
-   job's generation, so a worker that wakes late for a job already finished
-   claims nothing of the next. Between jobs a worker spins a little before it
+   runs chunks too; caller and workers claim chunks from one word tagged with
+   the job's generation (CLAIM), so a worker that wakes late for a job already
+   finished claims nothing of the next. Between jobs a worker spins a little before it
    sleeps: a solve's sweeps follow one another within microseconds. */
 #define _GNU_SOURCE   /* sched_getaffinity, CPU_COUNT */
 #include "par.h"
@@ -23,7 +23,6 @@
 #endif
 
 #define SPIN_IDLE 20000     /* pauses a worker spins for the next job (~0.1–0.5 ms) */
-#define CLOSED UINT32_MAX   /* the counter's chunk while a job is being set up */
 
 typedef struct gx_pool {
     pthread_mutex_t mu;
@@ -32,11 +31,11 @@ typedef struct gx_pool {
     unsigned n;                             /* workers running */
     atomic_ulong gen;                       /* bumped for each job */
     atomic_int quit;
-    /* the current job: written while the counter is CLOSED, before gen moves */
+    /* the current job: written while the claim word is closed (nothing left), before gen moves */
     _Atomic(gx_chunk_fn) fn;
     _Atomic(void *) ctx;
-    atomic_size_t n_loads, n_chunks;
-    _Alignas(64) atomic_uint_fast64_t next; /* generation << 32 | next chunk */
+    atomic_size_t n_loads;
+    _Alignas(64) atomic_uint_fast64_t next; /* the claim word (CLAIM) */
     _Alignas(64) atomic_size_t done;        /* chunks finished */
 } gx_pool;
 
@@ -46,15 +45,32 @@ static void chunk_bounds(size_t n, size_t c, size_t *i0, size_t *i1)
     *i1 = gx_chunk_end(n, c);
 }
 
-/* Claims and runs chunks of generation g until none is left. */
-static void run_chunks(gx_pool *p, uint32_t g, gx_chunk_fn fn, void *ctx, size_t n, size_t nc)
+/* The claim word: the job's generation, then the next chunk from the front
+   and one past the last left from the back. The caller claims from the
+   front and the workers from the back, so that in every sweep of a solve
+   each thread takes about the same loads as in the sweep before and finds
+   their data in its own core's caches: where the host put the two cores
+   far apart, claiming in turn from one end sent every chunk's data from
+   one core to the other each sweep, and 256 loads on two threads took
+   1.1 times one thread's time. */
+#define CLAIM(g, f, b) ((uint_fast64_t)(g) << 32 | (uint_fast64_t)(f) << 16 | (uint_fast64_t)(b))
+#define CLAIM_GEN(v) ((uint32_t)((v) >> 32))
+#define CLAIM_FRONT(v) ((size_t)((v) >> 16 & 0xffffu))
+#define CLAIM_BACK(v) ((size_t)((v) & 0xffffu))
+#define CLAIM_MAX_CHUNKS 0xffffu
+
+/* Claims and runs chunks of generation g, from the front or the back, until
+   none is left. */
+static void run_chunks(gx_pool *p, uint32_t g, int front, gx_chunk_fn fn, void *ctx, size_t n)
 {
     uint_fast64_t v = atomic_load_explicit(&p->next, memory_order_acquire);
     for (;;) {
-        if ((uint32_t)(v >> 32) != g || (v & 0xffffffffu) >= nc) return;
-        if (!atomic_compare_exchange_weak_explicit(&p->next, &v, v + 1, memory_order_acq_rel, memory_order_acquire))
+        size_t f = CLAIM_FRONT(v), b = CLAIM_BACK(v);
+        if (CLAIM_GEN(v) != g || f >= b) return;
+        uint_fast64_t want = front ? CLAIM(g, f + 1, b) : CLAIM(g, f, b - 1);
+        if (!atomic_compare_exchange_weak_explicit(&p->next, &v, want, memory_order_acq_rel, memory_order_acquire))
             continue;
-        size_t c = (size_t)(v & 0xffffffffu), i0, i1;
+        size_t c = front ? f : b - 1, i0, i1;
         chunk_bounds(n, c, &i0, &i1);
         fn(ctx, c, i0, i1);
         atomic_fetch_add_explicit(&p->done, 1, memory_order_release);
@@ -79,8 +95,7 @@ static void *worker(void *arg)
         }
         if (atomic_load(&p->quit)) return NULL;
         seen = g;
-        run_chunks(p, (uint32_t)g, atomic_load(&p->fn), atomic_load(&p->ctx), atomic_load(&p->n_loads),
-                   atomic_load(&p->n_chunks));
+        run_chunks(p, (uint32_t)g, 0, atomic_load(&p->fn), atomic_load(&p->ctx), atomic_load(&p->n_loads));
     }
 }
 
@@ -111,8 +126,7 @@ static gx_pool *pool_get(gx_par *par)
         atomic_init(&p->fn, NULL);
         atomic_init(&p->ctx, NULL);
         atomic_init(&p->n_loads, 0);
-        atomic_init(&p->n_chunks, 0);
-        atomic_init(&p->next, (uint_fast64_t)CLOSED);
+        atomic_init(&p->next, CLAIM(0, 0, 0));
         atomic_init(&p->done, 0);
         par->pool = p;
     }
@@ -123,7 +137,7 @@ static gx_pool *pool_get(gx_par *par)
 void gx_par_chunks(gx_par *par, size_t n, gx_chunk_fn fn, void *ctx)
 {
     size_t nc = gx_chunks(n);
-    gx_pool *p = par->threads > 1 && nc > 1 ? pool_get(par) : NULL;
+    gx_pool *p = par->threads > 1 && nc > 1 && nc <= CLAIM_MAX_CHUNKS ? pool_get(par) : NULL;
     if (!p) {
         for (size_t c = 0; c < nc; c++) {
             size_t i0, i1;
@@ -134,18 +148,17 @@ void gx_par_chunks(gx_par *par, size_t n, gx_chunk_fn fn, void *ctx)
     }
     /* no worker may claim a chunk while the job's fields change */
     unsigned long g = atomic_load(&p->gen) + 1;
-    atomic_store(&p->next, ((uint_fast64_t)(uint32_t)g << 32) | CLOSED);
+    atomic_store(&p->next, CLAIM((uint32_t)g, 0, 0));
     atomic_store(&p->fn, fn);
     atomic_store(&p->ctx, ctx);
     atomic_store(&p->n_loads, n);
-    atomic_store(&p->n_chunks, nc);
     atomic_store(&p->done, 0);
-    atomic_store(&p->next, (uint_fast64_t)(uint32_t)g << 32);
+    atomic_store(&p->next, CLAIM((uint32_t)g, 0, nc));
     pthread_mutex_lock(&p->mu);
     atomic_store(&p->gen, g);
     pthread_cond_broadcast(&p->go);
     pthread_mutex_unlock(&p->mu);
-    run_chunks(p, (uint32_t)g, fn, ctx, n, nc);
+    run_chunks(p, (uint32_t)g, 1, fn, ctx, n);
     /* the chunks left are running on workers */
     for (unsigned s = 0; atomic_load_explicit(&p->done, memory_order_acquire) < nc; s++) {
         if (s < 4096) CPU_RELAX();
