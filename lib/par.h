@@ -40,17 +40,20 @@ typedef struct gx_par {
 /* One chunk's work: loads [i0, i1) of chunk c. */
 typedef void (*gx_chunk_fn)(void *ctx, size_t c, size_t i0, size_t i1);
 
+/* (upwards from the least: a small system, asked at every sweep, pays two tests) */
 static inline size_t gx_chunk_loads(size_t n_loads)
 {
-    size_t k = GX_CHUNK_MAX;
-    while (k > GX_CHUNK_MIN && GX_CHUNKS_WANTED * k > n_loads) k >>= 1;
+    if (n_loads >= GX_CHUNKS_WANTED * GX_CHUNK_MAX) return GX_CHUNK_MAX;
+    size_t k = GX_CHUNK_MIN;
+    while (2 * GX_CHUNKS_WANTED * k <= n_loads) k <<= 1;
     return k;
 }
 
 static inline size_t gx_chunks(size_t n_loads)
 {
+    if (n_loads <= GX_CHUNK_MIN) return 1;
     size_t k = gx_chunk_loads(n_loads);
-    return n_loads ? (n_loads + k - 1) / k : 1;
+    return (n_loads + k - 1) / k;
 }
 
 /* Chunk c's first load, and one past its last. */
