@@ -2,8 +2,9 @@
 # the same to the byte whatever the count (diagnostics.threads aside).
 
 section "options.threads"
-# A system past the 16,384 loads where a solve shares its sweeps: the
-# one-fixed fixture's load, repeated at poles and joints that vary.
+# A system of 20,000 loads and one of 300 (past the 256 where a solve
+# shares its sweeps: three chunks of 128): the one-fixed fixture's load,
+# repeated at poles and joints that vary.
 python3 - "$FIXTURES/one-fixed.request.json" "$OUT/big" << 'EOF'
 import json, sys
 d = json.load(open(sys.argv[1]))
@@ -25,6 +26,10 @@ text = json.dumps(d)
 open(sys.argv[2] + ".json", "w").write(text)
 for name, t in (("1", "1"), ("2", "2"), ("auto", '"auto"')):
     open(sys.argv[2] + "-" + name + ".json", "w").write(text[:-1] + ', "options": {"threads": %s}}' % t)
+d["loads"] = loads[:300]
+text = json.dumps(d)
+for name, t in (("1", "1"), ("2", "2")):
+    open(sys.argv[2] + "-300-" + name + ".json", "w").write(text[:-1] + ', "options": {"threads": %s}}' % t)
 small = json.load(open(sys.argv[1]))
 bad = {"zero": 0, "many": 65, "half": 1.5, "word": "all", "negative": -2}
 for name, t in bad.items():
@@ -69,6 +74,12 @@ post /v1/solve "$OUT/big-auto.json"
 cpus=$(nproc)
 want=$((cpus < 2 ? cpus : 2))
 check "threads auto: the CPUs, at most the limit ($want)" threads_are "$OUT/body" "$want"
+post /v1/solve "$OUT/big-300-1.json"
+without_threads "$OUT/body" > "$OUT/ans-300-1"
+post /v1/solve "$OUT/big-300-2.json"
+check "300 loads, threads 2: solved on 2 threads" threads_are "$OUT/body" 2
+without_threads "$OUT/body" > "$OUT/ans-300-2"
+check "... the answer byte-identical to 1 thread's" cmp -s "$OUT/ans-300-1" "$OUT/ans-300-2"
 post /v1/solve "$FIXTURES/one-fixed.request.json"
 check "a small system stays on 1 thread" threads_are "$OUT/body" 1
 stop_daemon
