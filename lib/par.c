@@ -29,14 +29,19 @@ typedef struct gx_pool {
     pthread_cond_t go;
     pthread_t tid[GX_THREADS_MAX];
     unsigned n;                             /* workers running */
-    atomic_ulong gen;                       /* bumped for each job */
-    atomic_int quit;
+    size_t done_before;                     /* the caller's: done when the current job began */
+    /* Each line below is written by one side and read by the other at most
+       once a job: the workers spin on gen alone, so that setting up a job
+       does not take the job's line from them store by store. */
     /* the current job: written while the claim word is closed (nothing left), before gen moves */
-    _Atomic(gx_chunk_fn) fn;
+    _Alignas(64) _Atomic(gx_chunk_fn) fn;
     _Atomic(void *) ctx;
     atomic_size_t n_loads;
+    _Alignas(64) atomic_ulong gen;          /* bumped for each job */
+    atomic_int quit;
+    atomic_uint sleepers;                   /* workers waiting on go: only then is it signalled */
     _Alignas(64) atomic_uint_fast64_t next; /* the claim word (CLAIM) */
-    _Alignas(64) atomic_size_t done;        /* chunks finished */
+    _Alignas(64) atomic_size_t done;        /* chunks finished, all jobs together */
 } gx_pool;
 
 static void chunk_bounds(size_t n, size_t c, size_t *i0, size_t *i1)
@@ -89,13 +94,19 @@ static void *worker(void *arg)
             g = atomic_load_explicit(&p->gen, memory_order_acquire);
         }
         if (g == seen) {
+            /* counted before gen is looked at again (both sequentially
+               consistent): a caller that saw no sleeper stored gen first */
             pthread_mutex_lock(&p->mu);
+            atomic_fetch_add(&p->sleepers, 1);
             while ((g = atomic_load(&p->gen)) == seen && !atomic_load(&p->quit)) pthread_cond_wait(&p->go, &p->mu);
+            atomic_fetch_sub(&p->sleepers, 1);
             pthread_mutex_unlock(&p->mu);
         }
         if (atomic_load(&p->quit)) return NULL;
         seen = g;
-        run_chunks(p, (uint32_t)g, 0, atomic_load(&p->fn), atomic_load(&p->ctx), atomic_load(&p->n_loads));
+        run_chunks(p, (uint32_t)g, 0, atomic_load_explicit(&p->fn, memory_order_relaxed),
+                   atomic_load_explicit(&p->ctx, memory_order_relaxed),
+                   atomic_load_explicit(&p->n_loads, memory_order_relaxed));
     }
 }
 
@@ -117,8 +128,9 @@ static gx_pool *pool_get(gx_par *par)
     unsigned want = par->threads - 1;
     gx_pool *p = par->pool;
     if (!p) {
-        p = calloc(1, sizeof *p);
+        p = aligned_alloc(_Alignof(gx_pool), sizeof *p);   /* its lines apart: _Alignas(64) */
         if (!p) return NULL;
+        memset(p, 0, sizeof *p);
         if (pthread_mutex_init(&p->mu, NULL)) { free(p); return NULL; }
         if (pthread_cond_init(&p->go, NULL)) { pthread_mutex_destroy(&p->mu); free(p); return NULL; }
         atomic_init(&p->gen, 0);
@@ -128,6 +140,7 @@ static gx_pool *pool_get(gx_par *par)
         atomic_init(&p->n_loads, 0);
         atomic_init(&p->next, CLAIM(0, 0, 0));
         atomic_init(&p->done, 0);
+        atomic_init(&p->sleepers, 0);
         par->pool = p;
     }
     while (p->n < want && pthread_create(&p->tid[p->n], NULL, worker, p) == 0) p->n++;
@@ -149,21 +162,24 @@ void gx_par_chunks(gx_par *par, size_t n, gx_chunk_fn fn, void *ctx)
     /* no worker may claim a chunk while the job's fields change */
     unsigned long g = atomic_load(&p->gen) + 1;
     atomic_store(&p->next, CLAIM((uint32_t)g, 0, 0));
-    atomic_store(&p->fn, fn);
-    atomic_store(&p->ctx, ctx);
-    atomic_store(&p->n_loads, n);
-    atomic_store(&p->done, 0);
-    atomic_store(&p->next, CLAIM((uint32_t)g, 0, nc));
-    pthread_mutex_lock(&p->mu);
+    atomic_store_explicit(&p->fn, fn, memory_order_relaxed);
+    atomic_store_explicit(&p->ctx, ctx, memory_order_relaxed);
+    atomic_store_explicit(&p->n_loads, n, memory_order_relaxed);
+    atomic_store(&p->next, CLAIM((uint32_t)g, 0, nc));   /* releases the fields */
     atomic_store(&p->gen, g);
-    pthread_cond_broadcast(&p->go);
-    pthread_mutex_unlock(&p->mu);
+    if (atomic_load(&p->sleepers)) {
+        pthread_mutex_lock(&p->mu);
+        pthread_cond_broadcast(&p->go);
+        pthread_mutex_unlock(&p->mu);
+    }
     run_chunks(p, (uint32_t)g, 1, fn, ctx, n);
     /* the chunks left are running on workers */
-    for (unsigned s = 0; atomic_load_explicit(&p->done, memory_order_acquire) < nc; s++) {
+    size_t end = p->done_before + nc;
+    for (unsigned s = 0; atomic_load_explicit(&p->done, memory_order_acquire) != end; s++) {
         if (s < 4096) CPU_RELAX();
         else sched_yield();
     }
+    p->done_before = end;
 }
 
 /* gx_cs_sum (pole.h) over more than one chunk. */

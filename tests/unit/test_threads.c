@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #define SAME(a, b, what) same_bits(&(a), &(b), sizeof(a), what, __LINE__)
 
@@ -120,7 +121,9 @@ static void threads_agree(const case_def *cd)
         gx_system *sys = tl_system_new_ok(&def);
         sol[t] = gx_solution_new();
         tl_solve_ok(sys, sol[t]);
-        /* a second solve on the same solution: the workers kept, the sums the same */
+        /* a second solve on the same solution: the workers kept, the sums the
+           same; after a pause, so that they have gone to sleep and are woken */
+        nanosleep(&(struct timespec){0, 20 * 1000 * 1000}, NULL);
         tl_solve_ok(sys, sol[t]);
         assert_int_equal(sol[t]->diagnostics.threads, (int)counts[t]);
         if (t) same_solution(sol[0], sol[t], cd->loads);
