@@ -37,7 +37,9 @@ static void chunk_starts(gx_layout *L, const struct gx_system *sys)
         L->chunk_row[c] = rows;
         L->chunk_held[c] = held;
         unsigned r = 0, h = 0;
-        for (size_t i = gx_chunk_start(n, c); i < gx_chunk_end(n, c); i++) {
+        size_t i0, i1;
+        gx_chunk_bounds(n, c, &i0, &i1);
+        for (size_t i = i0; i < i1; i++) {
             unsigned k = ro[i], hi = L->held[i];
             h += hi;
             r += hi * (k & 7u) + L->stick_v[i] * (k >> 3 & 3u) + L->stick_w[i] * (k >> 5);
@@ -123,7 +125,9 @@ size_t gx_layout_rows(gx_layout *L, const struct gx_system *sys)
     for (size_t c = 0; c < gx_chunks(n); c++) {
         L->chunk_row[c] = r;
         L->chunk_held[c] = held;
-        for (size_t i = gx_chunk_start(n, c); i < gx_chunk_end(n, c); i++) {
+        size_t i0, i1;
+        gx_chunk_bounds(n, c, &i0, &i1);
+        for (size_t i = i0; i < i1; i++) {
             r = gx_layout_load(L, sys, i, r, SIZE_MAX);
             held += L->held[i];
         }

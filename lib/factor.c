@@ -1176,7 +1176,9 @@ static double unit_probe(const gx_factor *F, const struct gx_system *sys, const 
     double s = 0;
     for (size_t c = 0; c < gx_chunks(sys->n); c++) {
         double sc = 0;
-        for (size_t l = gx_chunk_start(sys->n, c); l < gx_chunk_end(sys->n, c); l++) {
+        size_t l0, l1;
+        gx_chunk_bounds(sys->n, c, &l0, &l1);
+        for (size_t l = l0; l < l1; l++) {
             int nl = lay_rows(L, l);
             if (nl) sc = probe_load(F, sys, L, &pc, l, nl, sc);
         }

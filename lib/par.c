@@ -44,12 +44,6 @@ typedef struct gx_pool {
     _Alignas(64) atomic_size_t done;        /* chunks finished, all jobs together */
 } gx_pool;
 
-static void chunk_bounds(size_t n, size_t c, size_t *i0, size_t *i1)
-{
-    *i0 = gx_chunk_start(n, c);
-    *i1 = gx_chunk_end(n, c);
-}
-
 /* The claim word: the job's generation, then the next chunk from the front
    and one past the last left from the back. The caller claims from the
    front and the workers from the back, so that in every sweep of a solve
@@ -76,7 +70,7 @@ static void run_chunks(gx_pool *p, uint32_t g, int front, gx_chunk_fn fn, void *
         if (!atomic_compare_exchange_weak_explicit(&p->next, &v, want, memory_order_acq_rel, memory_order_acquire))
             continue;
         size_t c = front ? f : b - 1, i0, i1;
-        chunk_bounds(n, c, &i0, &i1);
+        gx_chunk_bounds(n, c, &i0, &i1);
         fn(ctx, c, i0, i1);
         atomic_fetch_add_explicit(&p->done, 1, memory_order_release);
         v = atomic_load_explicit(&p->next, memory_order_acquire);
@@ -154,7 +148,7 @@ void gx_par_chunks(gx_par *par, size_t n, gx_chunk_fn fn, void *ctx)
     if (!p) {
         for (size_t c = 0; c < nc; c++) {
             size_t i0, i1;
-            chunk_bounds(n, c, &i0, &i1);
+            gx_chunk_bounds(n, c, &i0, &i1);
             fn(ctx, c, i0, i1);
         }
         return;

@@ -63,6 +63,12 @@ static inline size_t gx_chunk_end(size_t n_loads, size_t c)
     size_t e = (c + 1) * gx_chunk_loads(n_loads);
     return e < n_loads ? e : n_loads;
 }
+/* Both at once, for a loop over the chunk's loads (its bound then found once). */
+static inline void gx_chunk_bounds(size_t n_loads, size_t c, size_t *i0, size_t *i1)
+{
+    *i0 = gx_chunk_start(n_loads, c);
+    *i1 = gx_chunk_end(n_loads, c);
+}
 
 /* Chunk c's slot (par->parts holds gx_chunks(n) of them: gx_par_reserve). */
 static inline void *gx_part(const gx_par *p, size_t c) { return p->parts + c * GX_PART_BYTES; }

@@ -269,7 +269,9 @@ double gx_min_delta_z(const struct gx_system *sys, const struct gx_work *w, doub
     /* by chunks, as the sweeps that sum it too (par.h) */
     for (size_t c = 0; c < gx_chunks(sys->n); c++) {
         double fc[6] = {0, 0, 0, 0, 0, 0}, tc = 0;
-        for (size_t i = gx_chunk_start(sys->n, c); i < gx_chunk_end(sys->n, c); i++) {
+        size_t i0, i1;
+        gx_chunk_bounds(sys->n, c, &i0, &i1);
+        for (size_t i = i0; i < i1; i++) {
             double W[6];
             double z = gx_load_delta_z(&sys->loads[i], gx_row_wrench(w, i, W), fc);
             if (by_body) by_body[i + 1] = z;

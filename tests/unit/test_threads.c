@@ -225,7 +225,9 @@ static void test_chunked_pairwise_sums_are_the_single_pass(void **state)
         for (size_t c = 0; c < nc; c++) {
             gx_psum p;
             gx_ps_init(&p, 6);
-            for (size_t i = gx_chunk_start(n, c); i < gx_chunk_end(n, c); i++) {
+            size_t i0, i1;
+            gx_chunk_bounds(n, c, &i0, &i1);
+            for (size_t i = i0; i < i1; i++) {
                 for (int k = 0; k < 6; k++) {
                     p.cur[k] += v[6 * i + k];
                     all.cur[k] += v[6 * i + k];
