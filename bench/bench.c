@@ -311,7 +311,10 @@ static row measure(size_t L, int with_dense, int reps, double min_s)
     if (!sys) { fprintf(stderr, "L=%zu friction: %s at %s\n", L, err.message, err.pointer); exit(1); }
     sol = gx_solution_new();
     r.t_fric = time_solve(sys, sol, reps, min_s);
-    if (sol->friction.iterations != 5) fprintf(stderr, "note: L=%zu ran %d friction iterations\n", L, sol->friction.iterations);
+    /* one load: its joint is the fixed one, which has no friction (the column shows -) */
+    if (!sol->friction.active) r.t_fric = NAN;
+    else if (sol->friction.iterations != 5)
+        fprintf(stderr, "note: L=%zu ran %d friction iterations\n", L, sol->friction.iterations);
     gx_solution_free(sol);
     gx_system_free(sys);
     free_def(&d);
@@ -517,7 +520,8 @@ int main(int argc, char **argv)
         row r = measure(L, dense, reps, L >= 65536 ? 0.0 : (quick ? 0.002 : 0.01));
         rows[nr++] = r;
         char dstr[16] = "-", ratio[16] = "-", sstr[16] = "-", sratio[16] = "-", pstr[24] = "-", pratio[16] = "-",
-             pload[16] = "-";
+             pload[16] = "-", fstr[16] = "-";
+        if (!isnan(r.t_fric)) snprintf(fstr, sizeof fstr, "%.3e", r.t_fric);
         if (!isnan(r.t_par)) {
             snprintf(pstr, sizeof pstr, "%.3e (%d)", r.t_par, r.par_threads);
             snprintf(pratio, sizeof pratio, "%.2f", r.t_struct / r.t_par);
@@ -531,8 +535,8 @@ int main(int argc, char **argv)
             snprintf(sstr, sizeof sstr, "%.3e", r.t_simbody);
             snprintf(sratio, sizeof sratio, "%.1f", r.t_simbody / r.t_struct);
         }
-        printf("%9zu %12s %12.3e %10s %10.4f %12.3e %10.0f %12s %10s %16s %8s %8s\n", L, dstr, r.t_struct, ratio,
-               1e6 * r.t_struct / (double)L, r.t_fric, r.bytes_per_load, sstr, sratio, pstr, pratio, pload);
+        printf("%9zu %12s %12.3e %10s %10.4f %12s %10.0f %12s %10s %16s %8s %8s\n", L, dstr, r.t_struct, ratio,
+               1e6 * r.t_struct / (double)L, fstr, r.bytes_per_load, sstr, sratio, pstr, pratio, pload);
         fflush(stdout);
     }
     print_exponent(rows, nr, 0);
