@@ -69,53 +69,33 @@ void gx_layout_marks(gx_layout *L, const struct gx_system *sys, const unsigned c
 /* Load i's rows from row r on, by its marks; returns the next free row. The
    structured factor calls it as it goes, so the layout costs no sweep of its
    own. Rows from end on belong to loads laid out elsewhere (another chunk). */
-size_t gx_layout_load(gx_layout *L, const struct gx_system *sys, size_t i, size_t r, size_t end)
+size_t gx_layout_load_rest(gx_layout *L, const struct gx_system *sys, size_t i, size_t r)
 {
     const gx_load *ld = &sys->loads[i];
     L->off[i] = r;
     if (!L->held[i]) { L->ntr[i] = L->nro[i] = L->ax[i] = 0; return r; }
-    if (!ld->dual && !L->stick_v[i] && !L->stick_w[i]) {
-        /* the common case, without loops: both bases whole, Bw's over Bv's
-           unused rows, and past the load's own rows (the rows have three to
-           spare: gx_work_reserve) where the next load's come after */
-        int nt = ld->nv, nr = ld->nw;
-        if (r + (size_t)nt + 3 <= end) {
-            memcpy(L->e[r], ld->Bv, sizeof ld->Bv);
-            memcpy(L->e[r + (size_t)nt], ld->Bw, sizeof ld->Bw);
-        } else {
-            memcpy(L->e[r], ld->Bv, (size_t)nt * sizeof L->e[0]);
-            memcpy(L->e[r + (size_t)nt], ld->Bw, (size_t)nr * sizeof L->e[0]);
-        }
-        L->ntr[i] = (unsigned char)nt;
-        L->nro[i] = (unsigned char)nr;
-        L->ax[i] = (unsigned char)(((nt == 3 && (ld->axes & GX_AX_V)) ? GX_AX_V : 0) |
-                                   ((nr == 3 && (ld->axes & GX_AX_W)) ? GX_AX_W : 0));
-        return r + (size_t)(nt + nr);
+    int nt = 0, nr = 0;
+    if (ld->dual) {
+        int a = 0, c = 0;
+        double Dv[9], Dw[9];
+        gx_dual_basis(ld->Bv, ld->nv, Dv);
+        gx_dual_basis(ld->Bw, ld->nw, Dw);
+        for (int k = 0; k < ld->nv; k++) v3_set(L->ed[r + a++], Dv + 3 * k);
+        for (int k = 0; L->stick_v[i] && k < ld->nfv; k++) v3_set(L->ed[r + a++], ld->Fv + 3 * k);
+        for (int k = 0; k < ld->nw; k++) v3_set(L->ed[r + a + c++], Dw + 3 * k);
+        for (int k = 0; L->stick_w[i] && k < ld->nfw; k++) v3_set(L->ed[r + a + c++], ld->Fw + 3 * k);
     }
-    {
-        int nt = 0, nr = 0;
-        if (ld->dual) {
-            int a = 0, c = 0;
-            double Dv[9], Dw[9];
-            gx_dual_basis(ld->Bv, ld->nv, Dv);
-            gx_dual_basis(ld->Bw, ld->nw, Dw);
-            for (int k = 0; k < ld->nv; k++) v3_set(L->ed[r + a++], Dv + 3 * k);
-            for (int k = 0; L->stick_v[i] && k < ld->nfv; k++) v3_set(L->ed[r + a++], ld->Fv + 3 * k);
-            for (int k = 0; k < ld->nw; k++) v3_set(L->ed[r + a + c++], Dw + 3 * k);
-            for (int k = 0; L->stick_w[i] && k < ld->nfw; k++) v3_set(L->ed[r + a + c++], ld->Fw + 3 * k);
-        }
-        for (int k = 0; k < ld->nv; k++) v3_set(L->e[r + nt++], ld->Bv + 3 * k);
-        for (int k = 0; L->stick_v[i] && k < ld->nfv; k++) v3_set(L->e[r + nt++], ld->Fv + 3 * k);
-        for (int k = 0; k < ld->nw; k++) v3_set(L->e[r + nt + nr++], ld->Bw + 3 * k);
-        for (int k = 0; L->stick_w[i] && k < ld->nfw; k++) v3_set(L->e[r + nt + nr++], ld->Fw + 3 * k);
-        L->ntr[i] = (unsigned char)nt;
-        L->nro[i] = (unsigned char)nr;
-        /* a group of held rows alone has the load's own mark (model.c) */
-        int av = nt == 3 && (L->stick_v[i] ? gx_is_axes((const double (*)[3])(L->e + r)) : (ld->axes & GX_AX_V));
-        int aw = nr == 3 && (L->stick_w[i] ? gx_is_axes((const double (*)[3])(L->e + r + nt)) : (ld->axes & GX_AX_W));
-        L->ax[i] = (unsigned char)((av ? GX_AX_V : 0) | (aw ? GX_AX_W : 0));
-        return r + (size_t)(nt + nr);
-    }
+    for (int k = 0; k < ld->nv; k++) v3_set(L->e[r + nt++], ld->Bv + 3 * k);
+    for (int k = 0; L->stick_v[i] && k < ld->nfv; k++) v3_set(L->e[r + nt++], ld->Fv + 3 * k);
+    for (int k = 0; k < ld->nw; k++) v3_set(L->e[r + nt + nr++], ld->Bw + 3 * k);
+    for (int k = 0; L->stick_w[i] && k < ld->nfw; k++) v3_set(L->e[r + nt + nr++], ld->Fw + 3 * k);
+    L->ntr[i] = (unsigned char)nt;
+    L->nro[i] = (unsigned char)nr;
+    /* a group of held rows alone has the load's own mark (model.c) */
+    int av = nt == 3 && (L->stick_v[i] ? gx_is_axes((const double (*)[3])(L->e + r)) : (ld->axes & GX_AX_V));
+    int aw = nr == 3 && (L->stick_w[i] ? gx_is_axes((const double (*)[3])(L->e + r + nt)) : (ld->axes & GX_AX_W));
+    L->ax[i] = (unsigned char)((av ? GX_AX_V : 0) | (aw ? GX_AX_W : 0));
+    return r + (size_t)(nt + nr);
 }
 
 /* Every load's rows by the marks (the dense solver forms A from them first). */

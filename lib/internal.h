@@ -8,6 +8,7 @@
 #include <float.h>
 #include <stdarg.h>
 #include <stddef.h>
+#include <string.h>
 
 /* For a kernel whose callers pass constants that should specialise it. */
 #if defined(__GNUC__)
@@ -254,7 +255,33 @@ int gx_sym_eig3(const double *A, double *ev);   /* eigenvalues ascending */
 int gx_is_axes(const double (*e)[3]);
 void gx_layout_marks(gx_layout *L, const struct gx_system *sys, const unsigned char *held,
                      const unsigned char *stick_v, const unsigned char *stick_w);
-size_t gx_layout_load(gx_layout *L, const struct gx_system *sys, size_t i, size_t r, size_t end);
+size_t gx_layout_load_rest(gx_layout *L, const struct gx_system *sys, size_t i, size_t r);
+/* Load i's rows from row r (its off[i]), returning the next load's first row;
+   end bounds the rows this chunk may write (SIZE_MAX: any). Inline for the
+   common case, a held joint whose bases are orthonormal and whose friction
+   does not stick (the factor pass lays out every load of every solve). */
+static inline size_t gx_layout_load(gx_layout *L, const struct gx_system *sys, size_t i, size_t r, size_t end)
+{
+    const gx_load *ld = &sys->loads[i];
+    if (!L->held[i] || ld->dual || L->stick_v[i] || L->stick_w[i]) return gx_layout_load_rest(L, sys, i, r);
+    /* without loops: both bases whole, Bw's over Bv's unused rows, and past
+       the load's own rows (the rows have three to spare: gx_work_reserve)
+       where the next load's come after */
+    int nt = ld->nv, nr = ld->nw;
+    L->off[i] = r;
+    if (r + (size_t)nt + 3 <= end) {
+        memcpy(L->e[r], ld->Bv, sizeof ld->Bv);
+        memcpy(L->e[r + (size_t)nt], ld->Bw, sizeof ld->Bw);
+    } else {
+        memcpy(L->e[r], ld->Bv, (size_t)nt * sizeof L->e[0]);
+        memcpy(L->e[r + (size_t)nt], ld->Bw, (size_t)nr * sizeof L->e[0]);
+    }
+    L->ntr[i] = (unsigned char)nt;
+    L->nro[i] = (unsigned char)nr;
+    L->ax[i] = (unsigned char)(((nt == 3 && (ld->axes & GX_AX_V)) ? GX_AX_V : 0) |
+                               ((nr == 3 && (ld->axes & GX_AX_W)) ? GX_AX_W : 0));
+    return r + (size_t)(nt + nr);
+}
 size_t gx_layout_rows(gx_layout *L, const struct gx_system *sys);
 void gx_apply(const struct gx_system *sys, const gx_layout *L, const double *x, const double *Pf,
               const double *Qf, double *q, double *xs);
@@ -316,7 +343,14 @@ void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const do
 double gx_min_delta_z(const struct gx_system *sys, const struct gx_work *w, double *by_body);
 double gx_carrier_delta_z(const struct gx_system *sys, const double *f0);
 void gx_friction_zero(const struct gx_system *sys, struct gx_work *w);
-const double *gx_row_wrench(const struct gx_work *w, size_t i, double *buf);
+const double *gx_row_wrench_stuck(const struct gx_work *w, size_t i, double *buf);
+/* The wrench of all load i's rows, stuck friction rows included: xs unless
+   it sticks (inline: the report and min ΔZ ask it of every load). */
+static inline const double *gx_row_wrench(const struct gx_work *w, size_t i, double *buf)
+{
+    const gx_layout *L = &w->lay;
+    return L->stick_v[i] || L->stick_w[i] ? gx_row_wrench_stuck(w, i, buf) : w->xs + 6 * i;
+}
 void gx_joint_friction(const struct gx_system *sys, const struct gx_work *w, size_t i, double *force, double *moment);
 void gx_record_iteration(const struct gx_system *sys, struct gx_work *w, int k, int has_rel, double rel);
 

@@ -180,10 +180,16 @@ static void fill_joint(const struct gx_system *sys, const struct gx_work *w, siz
     size_t o = w->lay.off[i];
     for (int k = 0; k < ld->nv; k++) r->multipliers_translation[k] = w->x[o + (size_t)k];
     for (int k = 0; k < ld->nw; k++) r->multipliers_rotation[k] = w->x[o + w->lay.ntr[i] + (size_t)k];
-    r->slide = channel_state(w->kind_v[i]);
-    r->turn = channel_state(w->kind_w[i]);
-    r->state = joint_state(r->slide, r->turn);
-    gx_joint_friction(sys, w, i, r->friction_force, r->friction_moment);
+    if (w->fric) {
+        r->slide = channel_state(w->kind_v[i]);
+        r->turn = channel_state(w->kind_w[i]);
+        r->state = joint_state(r->slide, r->turn);
+        gx_joint_friction(sys, w, i, r->friction_force, r->friction_moment);
+    } else {   /* a system without friction: no channels, and no call a joint */
+        r->slide = r->turn = r->state = GX_STATE_NONE;
+        v3_zero(r->friction_force);
+        v3_zero(r->friction_moment);
+    }
 }
 
 /* One chunk's sums of the report pass. */

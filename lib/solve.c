@@ -253,11 +253,10 @@ double gx_carrier_delta_z(const struct gx_system *sys, const double *f0)
     return 0.5 * (sys->inv_m0 * v3_dot(f0, f0) + v3_dot(f0 + 3, u));
 }
 
-/* The wrench of all load i's rows, stuck friction rows included: xs unless it sticks. */
-const double *gx_row_wrench(const struct gx_work *w, size_t i, double *buf)
+/* gx_row_wrench's case of a load whose friction sticks: all its rows' wrench. */
+const double *gx_row_wrench_stuck(const struct gx_work *w, size_t i, double *buf)
 {
     const gx_layout *L = &w->lay;
-    if (!L->stick_v[i] && !L->stick_w[i]) return w->xs + 6 * i;
     gx_rows_sum((const double (*)[3])L->e[L->off[i]], L->ntr[i], lay_rows(L, i), L->ax[i], w->x + L->off[i], buf);
     return buf;
 }
