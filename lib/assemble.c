@@ -66,9 +66,9 @@ void gx_layout_marks(gx_layout *L, const struct gx_system *sys, const unsigned c
     chunk_starts(L, sys);
 }
 
-/* Load i's rows from row r on, by its marks; returns the next free row. The
-   structured factor calls it as it goes, so the layout costs no sweep of its
-   own. Rows from end on belong to loads laid out elsewhere (another chunk). */
+/* gx_layout_load's other cases (internal.h): a joint let go, dual rows, or
+   the free directions of stuck friction as rows; these write only the load's
+   own rows, so they need no bound. */
 size_t gx_layout_load_rest(gx_layout *L, const struct gx_system *sys, size_t i, size_t r)
 {
     const gx_load *ld = &sys->loads[i];

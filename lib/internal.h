@@ -256,10 +256,11 @@ int gx_is_axes(const double (*e)[3]);
 void gx_layout_marks(gx_layout *L, const struct gx_system *sys, const unsigned char *held,
                      const unsigned char *stick_v, const unsigned char *stick_w);
 size_t gx_layout_load_rest(gx_layout *L, const struct gx_system *sys, size_t i, size_t r);
-/* Load i's rows from row r (its off[i]), returning the next load's first row;
-   end bounds the rows this chunk may write (SIZE_MAX: any). Inline for the
-   common case, a held joint whose bases are orthonormal and whose friction
-   does not stick (the factor pass lays out every load of every solve). */
+/* Load i's rows from row r on, by its marks; returns the next free row. The
+   structured factor calls it as it goes, so the layout costs no sweep of its
+   own. Rows from end on belong to loads laid out elsewhere (another chunk;
+   SIZE_MAX: none). Inline for the common case, a held joint whose bases are
+   orthonormal and whose friction does not stick (every load of every solve). */
 static inline size_t gx_layout_load(gx_layout *L, const struct gx_system *sys, size_t i, size_t r, size_t end)
 {
     const gx_load *ld = &sys->loads[i];

@@ -185,7 +185,7 @@ static void fill_joint(const struct gx_system *sys, const struct gx_work *w, siz
         r->turn = channel_state(w->kind_w[i]);
         r->state = joint_state(r->slide, r->turn);
         gx_joint_friction(sys, w, i, r->friction_force, r->friction_moment);
-    } else {   /* a system without friction: no channels, and no call a joint */
+    } else {   /* a system without friction: no channels, and no friction call for each joint */
         r->slide = r->turn = r->state = GX_STATE_NONE;
         v3_zero(r->friction_force);
         v3_zero(r->friction_moment);
