@@ -55,6 +55,35 @@ static int chol_small(const double *src, double *a, int n, int ld)
     return 0;
 }
 
+/* G = L D Lᵀ of the n×n block a (n ≤ 6, leading dimension ld, lower
+   triangle read), in place: unit L below the diagonal, 1/d_j on it. A
+   load's free directions are factored so rather than by chol_small: its
+   pivots are a chain, each waiting on the one before, and each link is a
+   division alone, without chol_small's square root. Returns the row of the
+   first bad pivot + 1, or 0. */
+static inline int ldl_small(double *a, int n, int ld)
+{
+    double t[6][6];   /* t[i][l] = L_il d_l, before the division */
+#pragma GCC unroll 6
+    for (int j = 0; j < n; j++) {
+        double *aj = a + j * ld;
+#pragma GCC unroll 6
+        for (int l = 0; l < j; l++) {
+            double s = aj[l];
+#pragma GCC unroll 6
+            for (int m = 0; m < l; m++) s -= t[j][m] * a[l * ld + m];
+            t[j][l] = s;
+            aj[l] = s * a[l * ld + l];
+        }
+        double d = aj[j];
+#pragma GCC unroll 6
+        for (int l = 0; l < j; l++) d -= t[j][l] * aj[l];
+        if (!(d > 0.0) || !isfinite(d)) return j + 1;
+        aj[j] = 1.0 / d;
+    }
+    return 0;
+}
+
 /* x ← L⁻¹ x, then x ← L⁻ᵀ x (diagonal holds 1/l_jj) */
 static inline void fwd_small(const double *l, int n, int ld, double *x)
 {
@@ -75,9 +104,10 @@ static inline void bwd_small(const double *l, int n, int ld, double *x)
 }
 
 /* Symmetric 6×6 blocks (𝓜_p, P_i, K's sums) are kept as their lower
-   triangle, row by row: element (a, c), c ≤ a, at a(a+1)/2 + c. Every one
-   is symmetric to the bit (𝓜_p is, and each step keeps it so), so the upper
-   triangle would be the lower's mirror: 21 numbers a load rather than 36. */
+   triangle, row by row: element (a, c), c ≤ a, at a(a+1)/2 + c, and read
+   as symmetric (sym_at): 21 numbers a load rather than 36. The downdates
+   (y_j z_jᵀ, z_j = y_j/d_j) form the lower triangle's elements alone, so a
+   block is symmetric as it is kept, whatever the rounding of its mirror. */
 #define TRI(a, c) ((a) * ((a) + 1) / 2 + (c))
 #define NTRI 21
 
@@ -127,27 +157,28 @@ static inline void pole_inertia(const gx_load *ld, double *p)
         for (int b = 0; b < 3; b++) p[TRI(3 + a, b)] = B[b][a];
 }
 
-/* P = 𝓜_p − Σ_j v_j v_jᵀ, with the rank known (the loops then unroll) */
-static inline void downdate(double *M, const double (*V)[6], int k)
+/* P = 𝓜_p − Σ_j y_j z_jᵀ (z_j = y_j / d_j; the lower triangle), with the
+   rank known (the loops then unroll) */
+static inline void downdate(double *M, const double (*Y)[6], const double (*Z)[6], int k)
 {
     switch (k) {
     case 1:
         for (int a = 0; a < 6; a++)
-            for (int b = 0; b <= a; b++) M[TRI(a, b)] -= V[0][a] * V[0][b];
+            for (int b = 0; b <= a; b++) M[TRI(a, b)] -= Y[0][a] * Z[0][b];
         break;
     case 2:
         for (int a = 0; a < 6; a++)
-            for (int b = 0; b <= a; b++) M[TRI(a, b)] -= V[0][a] * V[0][b] + V[1][a] * V[1][b];
+            for (int b = 0; b <= a; b++) M[TRI(a, b)] -= Y[0][a] * Z[0][b] + Y[1][a] * Z[1][b];
         break;
     case 3:
         for (int a = 0; a < 6; a++)
             for (int b = 0; b <= a; b++)
-                M[TRI(a, b)] -= V[0][a] * V[0][b] + V[1][a] * V[1][b] + V[2][a] * V[2][b];
+                M[TRI(a, b)] -= Y[0][a] * Z[0][b] + Y[1][a] * Z[1][b] + Y[2][a] * Z[2][b];
         break;
     default:
         for (int j = 0; j < k; j++)
             for (int a = 0; a < 6; a++)
-                for (int b = 0; b <= a; b++) M[TRI(a, b)] -= V[j][a] * V[j][b];
+                for (int b = 0; b <= a; b++) M[TRI(a, b)] -= Y[j][a] * Z[j][b];
     }
 }
 
@@ -157,21 +188,26 @@ static inline void downdate(double *M, const double (*V)[6], int k)
    ball's P), from 𝓜_p's blocks rather than 𝓜_p itself. */
 static int articulate_ball(const gx_load *ld, double *P)
 {
-    double W[3][3], C[3][3];   /* W: B's rows, then L⁻¹ applied to each */
+    double W[3][3], Z[3][3], C[3][3];   /* W: B's rows, then L⁻¹ applied to each; Z = W D⁻¹ */
     gx_pole_blocks(ld, W, C);
-    int bad = chol_small(&C[0][0], &C[0][0], 3, 3);
+    int bad = ldl_small(&C[0][0], 3, 3);
     if (bad) return bad;
-    for (int a = 0; a < 3; a++) fwd_small(&C[0][0], 3, 3, W[a]);
+    for (int a = 0; a < 3; a++) {
+        W[a][1] -= C[1][0] * W[a][0];
+        W[a][2] -= C[2][0] * W[a][0] + C[2][1] * W[a][1];
+        for (int j = 0; j < 3; j++) Z[a][j] = W[a][j] * C[j][j];
+    }
     for (int a = 0; a < 3; a++)
-        for (int b = 0; b <= a; b++) P[TRI(a, b)] = (a == b ? ld->m : 0.0) - v3_dot(W[a], W[b]);
+        for (int b = 0; b <= a; b++) P[TRI(a, b)] = (a == b ? ld->m : 0.0) - v3_dot(W[a], Z[b]);
     return 0;
 }
 
-/* 𝓜_p → P = 𝓜_p − U G⁻¹ Uᵀ = 𝓜_p − Σ_j v_j v_jᵀ, U = 𝓜_p Fᵀ, G = F 𝓜_p Fᵀ over
-   the free directions (the sliding ones unless they stick, the turning ones
-   likewise), the v_j the rows of V (those of (U L⁻ᵀ)ᵀ; not for a ball joint).
-   Returns the free direction of the first bad pivot + 1, or 0. */
-static int articulate(const gx_load *ld, int nt, int nr, double *M, double (*V)[6])
+/* 𝓜_p → P = 𝓜_p − U G⁻¹ Uᵀ = 𝓜_p − Σ_j y_j y_jᵀ / d_j, U = 𝓜_p Fᵀ, G = F 𝓜_p Fᵀ
+   = L D Lᵀ over the free directions (the sliding ones unless they stick, the
+   turning ones likewise), the y_j the rows of Y (those of (U L⁻ᵀ)ᵀ; not for
+   a ball joint), 1/d_j into dinv. Returns the free direction of the first
+   bad pivot + 1, or 0. */
+static int articulate(const gx_load *ld, int nt, int nr, double *M, double (*Y)[6], double *dinv)
 {
     int k = nt + nr;
     if (!k) return 0;
@@ -189,16 +225,20 @@ static int articulate(const gx_load *ld, int nt, int nr, double *M, double (*V)[
     }
     for (int a = 0; a < k; a++)
         for (int b = 0; b <= a; b++) G[a][b] = v3_dot(d[a], U[b] + (a < nt ? 0 : 3));
-    int bad = chol_small(&G[0][0], &G[0][0], k, 6);
+    int bad = ldl_small(&G[0][0], k, 6);
     if (bad) return bad;
-    /* V = U L⁻ᵀ column by column (row j of V here) */
-    for (int j = 0; j < k; j++)
+    /* Y = U L⁻ᵀ column by column (row j of Y here), Z = Y D⁻¹ */
+    double Z[6][6];
+    for (int j = 0; j < k; j++) {
+        dinv[j] = G[j][j];
         for (int c = 0; c < 6; c++) {
             double s = U[j][c];
-            for (int l = 0; l < j; l++) s -= G[j][l] * V[l][c];
-            V[j][c] = s * G[j][j];
+            for (int l = 0; l < j; l++) s -= G[j][l] * Y[l][c];
+            Y[j][c] = s;
+            Z[j][c] = s * dinv[j];
         }
-    downdate(M, (const double (*)[6])V, k);
+    }
+    downdate(M, (const double (*)[6])Y, (const double (*)[6])Z, k);
     return 0;
 }
 
@@ -241,17 +281,19 @@ static void rigid_into(double *K, const double *c)
         }
 }
 
-/* K −= g gᵀ for g = Ψᵀv = (v_f, v_n + r0 × v_f), each row of V. The sums into K
-   are kept for its lower triangle only (TRI): the carrier's Cholesky reads no more. */
-static inline void sub_free(double *K, const double (*V)[6], int k, const double *r)
+/* K −= g hᵀ for g = Ψᵀy = (y_f, y_n + r0 × y_f) of each row y of Y, h = g / d.
+   The sums into K are kept for its lower triangle only (TRI): the carrier's
+   Cholesky reads no more. */
+static inline void sub_free(double *K, const double (*Y)[6], const double *dinv, int k, const double *r)
 {
     for (int j = 0; j < k; j++) {
-        double g[6], t[3];
-        v3_cross(t, r, V[j]);
-        v3_set(g, V[j]);
-        v3_add(g + 3, V[j] + 3, t);
+        double g[6], h[6], t[3];
+        v3_cross(t, r, Y[j]);
+        v3_set(g, Y[j]);
+        v3_add(g + 3, Y[j] + 3, t);
+        for (int a = 0; a < 6; a++) h[a] = g[a] * dinv[j];
         for (int a = 0; a < 6; a++)
-            for (int c = 0; c <= a; c++) K[TRI(a, c)] -= g[a] * g[c];
+            for (int c = 0; c <= a; c++) K[TRI(a, c)] -= g[a] * h[c];
     }
 }
 
@@ -359,11 +401,11 @@ static void carrier_solve_group(const gx_factor *F, double *const *v, int m)
 typedef struct pending {
     size_t i;
     int n, ft, fr, ball;
-    double V[6][6];
+    double Y[6][6], dinv[6];
 } pending;
 
 /* The first half: 𝓜_p articulated into P_i (in F->P) through the joint's free
-   directions, V their rank-k factor. */
+   directions, Y and D their rank-k factor. */
 static int articulate_load(gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i, int n,
                            pending *c)
 {
@@ -378,7 +420,7 @@ static int articulate_load(gx_factor *F, const struct gx_system *sys, const gx_l
         bad = articulate_ball(ld, M);
     } else {
         pole_inertia(ld, M);
-        bad = articulate(ld, ft, fr, M, c->V);
+        bad = articulate(ld, ft, fr, M, c->Y, c->dinv);
     }
     if (bad) return bad;
     c->i = i;
@@ -418,7 +460,7 @@ static GX_ALWAYS_INLINE void finish_load(gx_factor *F, const struct gx_system *s
         add_shifted_ball(fs->ks.cur, M, ld->r0);
     } else {
         add_rigid(fs->rs.cur, ld);
-        sub_free(fs->ks.cur, (const double (*)[6])c->V, c->ft + c->fr, ld->r0);
+        sub_free(fs->ks.cur, (const double (*)[6])c->Y, c->dinv, c->ft + c->fr, ld->r0);
         gx_ps_next(&fs->rs);
     }
     if (b) {

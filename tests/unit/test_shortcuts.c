@@ -67,13 +67,18 @@ static void refine_leaves_nothing(uint64_t seed, size_t n_loads)
                   (unsigned long long)seed, n_loads, sol->diagnostics.refinement_steps,
                   reported, FORCED_STEPS, trail[0], trail[1], trail[2]);
     /* the forced steps of a refinement that has converged are samples of the
-       residual's noise, which scatters up to 30× here: the middle one is
-       compared, a gain left behind lowering them all */
-    double lo = fmin(trail[0], trail[1]), hi = fmax(trail[0], trail[1]);
-    double mid = fmax(lo, fmin(hi, trail[2]));
-    if (reported > 1e-14 && mid < 0.1 * reported)
-        fail_msg("seed %llu, L = %zu: refinement stopped at residual %.3g, yet %d more steps reach %.3g (best %.3g)",
-                 (unsigned long long)seed, n_loads, reported, FORCED_STEPS, mid, best);
+       residual's noise, which scatters up to 30× here, the reported residual
+       being one more: the highest of the three is compared, for a gain left
+       behind lowers them all. (The middle one, compared before, called one
+       reported residual in 300 a gain left behind, at 2,048 and 3,000 loads,
+       on noise alone: the three forced steps went 2.3e-12, 7.1e-13, 8.0e-13
+       from 1.03e-11, where the same system's first steps had given 3.3e-12
+       and 2.9e-12, and the 300's reported and forced residuals had the same
+       geometric means, 1.75e-12 and 1.64e-12.) */
+    double top = fmax(fmax(trail[0], trail[1]), trail[2]);
+    if (reported > 1e-14 && top < 0.1 * reported)
+        fail_msg("seed %llu, L = %zu: refinement stopped at residual %.3g, yet %d more steps all reach %.3g or less (best %.3g)",
+                 (unsigned long long)seed, n_loads, reported, FORCED_STEPS, top, best);
     gx_solution_free(sol);
     gx_system_free(sys);
     tl_system_def_free(&def);
