@@ -28,39 +28,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Lower Cholesky of the n×n block src (leading dimension ld, lower triangle
-   read) into a, which may be src itself; the diagonal keeps the reciprocal
-   pivots 1/l_jj, so substitutions multiply. Returns the row of the first bad
-   pivot + 1, or 0. */
-static int chol_small(const double *src, double *a, int n, int ld)
-{
-#pragma GCC unroll 6
-    for (int j = 0; j < n; j++) {
-        double *aj = a + j * ld;
-        double d = src[j * ld + j];
-#pragma GCC unroll 6
-        for (int k = 0; k < j; k++) d -= aj[k] * aj[k];
-        if (!(d > 0.0) || !isfinite(d)) return j + 1;
-        double r = 1.0 / sqrt(d);
-        aj[j] = r;
-#pragma GCC unroll 6
-        for (int i = j + 1; i < n; i++) {
-            double *ai = a + i * ld;
-            double s = src[i * ld + j];
-#pragma GCC unroll 6
-            for (int k = 0; k < j; k++) s -= ai[k] * aj[k];
-            ai[j] = s * r;
-        }
-    }
-    return 0;
-}
-
 /* G = L D Lᵀ of the n×n block a (n ≤ 6, leading dimension ld, lower
-   triangle read), in place: unit L below the diagonal, 1/d_j on it. A
-   load's free directions are factored so rather than by chol_small: its
-   pivots are a chain, each waiting on the one before, and each link is a
-   division alone, without chol_small's square root. Returns the row of the
-   first bad pivot + 1, or 0. */
+   triangle read), in place: unit L below the diagonal, 1/d_j on it, so
+   substitutions multiply. The pivots are a chain, each waiting on the one
+   before, and each link here is a division alone, where Cholesky's would
+   add a square root. Returns the row of the first bad pivot + 1, or 0. */
 static inline int ldl_small(double *a, int n, int ld)
 {
     double t[6][6];   /* t[i][l] = L_il d_l, before the division */
@@ -84,24 +56,6 @@ static inline int ldl_small(double *a, int n, int ld)
     return 0;
 }
 
-/* x ← L⁻¹ x, then x ← L⁻ᵀ x (diagonal holds 1/l_jj) */
-static inline void fwd_small(const double *l, int n, int ld, double *x)
-{
-    for (int i = 0; i < n; i++) {
-        const double *li = l + i * ld;
-        double s = x[i];
-        for (int k = 0; k < i; k++) s -= li[k] * x[k];
-        x[i] = s * li[i];
-    }
-}
-static inline void bwd_small(const double *l, int n, int ld, double *x)
-{
-    for (int i = n - 1; i >= 0; i--) {
-        double s = x[i];
-        for (int k = i + 1; k < n; k++) s -= l[k * ld + i] * x[k];
-        x[i] = s * l[i * ld + i];
-    }
-}
 
 /* Symmetric 6×6 blocks (𝓜_p, P_i, K's sums) are kept as their lower
    triangle, row by row: element (a, c), c ≤ a, at a(a+1)/2 + c, and read
@@ -283,7 +237,7 @@ static void rigid_into(double *K, const double *c)
 
 /* K −= g hᵀ for g = Ψᵀy = (y_f, y_n + r0 × y_f) of each row y of Y, h = g / d.
    The sums into K are kept for its lower triangle only (TRI): the carrier's
-   Cholesky reads no more. */
+   LDLᵀ reads no more. */
 static inline void sub_free(double *K, const double (*Y)[6], const double *dinv, int k, const double *r)
 {
     for (int j = 0; j < k; j++) {
@@ -360,10 +314,25 @@ static inline void rhs_load(const gx_factor *F, size_t i, const gx_load *ld, con
     for (int k = 0; k < 6; k++) t[k] -= c[k];
 }
 
+/* u ← K⁻¹ u = L⁻ᵀ D⁻¹ L⁻¹ u */
 static void carrier_solve(const gx_factor *F, double *u)
 {
-    fwd_small(F->LK, 6, 6, u);
-    bwd_small(F->LK, 6, 6, u);
+    const double *l = F->LK;
+#pragma GCC unroll 6
+    for (int i = 0; i < 6; i++) {
+        double s = u[i];
+#pragma GCC unroll 6
+        for (int k = 0; k < i; k++) s -= l[6 * i + k] * u[k];
+        u[i] = s;
+    }
+    for (int i = 0; i < 6; i++) u[i] *= l[7 * i];
+#pragma GCC unroll 6
+    for (int i = 5; i >= 0; i--) {
+        double s = u[i];
+#pragma GCC unroll 6
+        for (int k = i + 1; k < 6; k++) s -= l[6 * k + i] * u[k];
+        u[i] = s;
+    }
 }
 
 /* K⁻¹ on m ≤ 4 vectors at once, held side by side (X[i][c] is element i of
@@ -384,14 +353,15 @@ static void carrier_solve_group(const gx_factor *F, double *const *v, int m)
 #pragma GCC unroll 6
         for (int k = 0; k < i; k++)
             for (int c = 0; c < 4; c++) X[i][c] -= l[6 * i + k] * X[k][c];
-        for (int c = 0; c < 4; c++) X[i][c] *= l[6 * i + i];
     }
+#pragma GCC unroll 6
+    for (int i = 0; i < 6; i++)
+        for (int c = 0; c < 4; c++) X[i][c] *= l[7 * i];
 #pragma GCC unroll 6
     for (int i = 5; i >= 0; i--) {
 #pragma GCC unroll 6
         for (int k = i + 1; k < 6; k++)
             for (int c = 0; c < 4; c++) X[i][c] -= l[6 * k + i] * X[k][c];
-        for (int c = 0; c < 4; c++) X[i][c] *= l[6 * i + i];
     }
     for (int c = 0; c < m; c++)
         for (int i = 0; i < 6; i++) v[c][i] = X[i][c];
@@ -616,7 +586,8 @@ static int factor_structured(gx_factor *F, const struct gx_system *sys, gx_layou
     for (int k = 0; k < 3; k++) F->K[7 * k] += sys->m0;
     for (int a = 0; a < 3; a++)
         for (int c = 0; c < 3; c++) F->K[6 * (3 + a) + 3 + c] += sys->I0[3 * a + c];
-    if (chol_small(F->K, F->LK, 6, 6)) {
+    memcpy(F->LK, F->K, sizeof F->LK);
+    if (ldl_small(F->LK, 6, 6)) {
         gx_fail(err, GX_ILL_CONDITIONED, "", "the carrier's effective inertia cannot be factored in double precision");
         return -1;
     }
