@@ -3,7 +3,12 @@ PREFIX  ?= /usr/local
 CC      ?= cc
 STD     := -std=c11 -D_POSIX_C_SOURCE=200809L
 WARN    := -Wall -Wextra -Wpedantic -Werror -Wshadow -Wwrite-strings -Wundef
-OPT     ?= -O3 -g
+# Instruction scheduling tuned to the CPU that builds, where the compiler
+# can: the instruction set stays the target's (a binary runs wherever the
+# untuned one does, and answers to the same bits); 2-4 % on the solver here
+# (README, Performance). `make TUNE=` builds untuned.
+TUNE    ?= $(shell $(CC) -mtune=native -E -x c /dev/null >/dev/null 2>&1 && echo -mtune=native)
+OPT     ?= -O3 -g $(TUNE)
 CFLAGS  ?=
 BUILD   ?= build
 ALL_CFLAGS = $(STD) $(WARN) $(OPT) -fPIC -Iinclude -Ilib $(CFLAGS) $(EXTRA_CFLAGS)
