@@ -23,7 +23,7 @@ LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/%.o)
 SERVER_SRC := $(filter-out server/main.c,$(wildcard server/*.c))
 SERVER_OBJ := $(SERVER_SRC:%.c=$(BUILD)/%.o)
 
-.PHONY: all deps run test unit integration install sanitize tsan-unit bench clean
+.PHONY: all deps run test unit integration install sanitize tsan-unit clones-check bench clean
 all: $(BUILD)/libgaussrx.a $(BUILD)/libgaussrx.so $(BUILD)/gaussrxd $(BUILD)/gaussrx
 
 $(BUILD)/%.o: %.c $(wildcard include/*.h lib/*.h server/*.h)
@@ -94,6 +94,12 @@ tsan-unit:
 	$(MAKE) BUILD=build-tsan OPT="-O1 -g" EXTRA_CFLAGS="-fsanitize=thread" LDFLAGS="-fsanitize=thread" \
 	  build-tsan/tests/test_threads
 	TSAN_OPTIONS=halt_on_error=1 ./build-tsan/tests/test_threads
+
+# The sweeps' x86-64-v4 and baseline clones (GX_SWEEP, lib/internal.h) answer
+# to the same bits: each request solved natively and under valgrind, which
+# hides AVX-512 from the program (tests/clones.sh).
+clones-check: all $(BUILD)/bench
+	BUILD=$(BUILD) bash tests/clones.sh
 
 # Benchmarks (never in make test): the solver table and the daemon under wrk.
 $(BUILD)/bench: bench/bench.c $(BUILD)/libgaussrx.a

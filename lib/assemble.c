@@ -178,7 +178,7 @@ typedef struct resid_job {
     double *r;
 } resid_job;
 
-static void resid_chunk(void *ctx, size_t c, size_t i0, size_t i1)
+GX_SWEEP static void resid_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 {
     /* the job's fields as locals: the stores to r could alias them */
     const resid_job *j = ctx;

@@ -471,7 +471,7 @@ static inline void chunk_laid_out(gx_layout *L, size_t c, size_t next, size_t he
    (gx_layout_marks found it), P_i, and their sums. Software-pipelined: load
    i's articulation, whose pivots are a chain of square roots and divisions,
    is issued before load i−1's sums, which then do not wait on it. */
-static void factor_chunk(void *ctx, size_t c, size_t i0, size_t i1)
+GX_SWEEP static void factor_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const factor_job *j = ctx;
     gx_factor *F = j->F;
@@ -774,44 +774,44 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
 /* The back sweeps, one function per use (GCC's inlining budget is per
    function: with several sweeps in one it left pmv and gx_wrench out of
    line), called by back_run for a single chunk and by the workers. */
-static void back_spec_probe(void *ctx, size_t c, size_t i0, size_t i1)
+GX_SWEEP static void back_spec_probe(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
     back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, j->dz, j->pc,
                j->p0, j->pgs, i0, i1, BACK_PART(j, c));
 }
-static void back_spec(void *ctx, size_t c, size_t i0, size_t i1)
+GX_SWEEP static void back_spec(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
     back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, j->dz, NULL,
                j->p0, j->pgs, i0, i1, BACK_PART(j, c));
 }
-static void back_probe(void *ctx, size_t c, size_t i0, size_t i1)
+GX_SWEEP static void back_probe(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
     back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, j->dz, j->pc,
                NULL, NULL, i0, i1, BACK_PART(j, c));
 }
-static void back_plain(void *ctx, size_t c, size_t i0, size_t i1)
+GX_SWEEP static void back_plain(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
     back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, j->dz, NULL, NULL,
                NULL, i0, i1, BACK_PART(j, c));
 }
-static void back_friction(void *ctx, size_t c, size_t i0, size_t i1)
+GX_SWEEP static void back_friction(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
     back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, j->N, j->ph, j->u, 0, j->x, j->q, j->xs, j->dz, NULL,
                NULL, NULL, i0, i1, BACK_PART(j, c));
 }
 /* a friction iteration's: no q̈ */
-static void back_iterate(void *ctx, size_t c, size_t i0, size_t i1)
+GX_SWEEP static void back_iterate(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
     back_sweep(j->F, j->sys, j->L, NULL, NULL, j->base, j->N, j->ph, j->u, 0, j->x, NULL, j->xs, j->dz, NULL, NULL,
                NULL, i0, i1, BACK_PART(j, c));
 }
-static void back_add(void *ctx, size_t c, size_t i0, size_t i1)
+GX_SWEEP static void back_add(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
     back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 1, j->x, j->q, j->xs, 0, NULL, NULL, NULL,
@@ -987,7 +987,7 @@ typedef struct fwd_job {
 } fwd_job;
 
 /* P_i β_i into F->pg, and the chunk's t, for the rows y. */
-static void forward_chunk(void *ctx, size_t c, size_t i0, size_t i1)
+GX_SWEEP static void forward_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 {
     /* the job's fields as locals: the stores to pg could alias them */
     const fwd_job *j = ctx;
@@ -1009,7 +1009,7 @@ static void forward_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 }
 
 /* The same on the residual r it forms, with the residual's sums. */
-static void residual_chunk(void *ctx, size_t c, size_t i0, size_t i1)
+GX_SWEEP static void residual_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const fwd_job *j = ctx;
     const gx_factor *F = j->F;

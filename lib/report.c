@@ -213,7 +213,7 @@ typedef struct report_job {
    the accelerations in own axes, min ΔZ body by body, the residual where
    refinement left it to this pass (gx_refine), and the sum of every number
    written, so that one test says all are finite. */
-static void report_chunk(void *ctx, size_t c, size_t i0, size_t i1)
+GX_SWEEP static void report_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 {
     /* the job's fields as locals: the stores to the results could alias them */
     const report_job *jb = ctx;
