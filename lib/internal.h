@@ -20,13 +20,14 @@
 /* The sweeps' chunk functions: everything they call inlined (flatten; GCC
    left the kernels of the small sweeps out of line, as cold calls), and
    compiled twice where GCC and the loader can choose between them when the
-   library loads (target_clones, an IFUNC): for x86-64-v4, whose 32 vector
-   registers spare the per-load kernels most of their spills, and for the
-   baseline. Neither build contracts a multiply and an add (ISO C's default
-   here), so both give the same bits (make clones-check). -DGX_NO_CLONES
-   builds the baseline alone, as ThreadSanitizer does: the loader runs the
-   IFUNC's resolver before TSan's runtime is up, and TSan instruments it. */
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
+   library loads (target_clones, an IFUNC: glibc's, so not with musl): for
+   x86-64-v4, whose 32 vector registers spare the per-load kernels most of
+   their spills, and for the baseline. Neither build contracts a multiply
+   and an add (ISO C's default here), so both give the same bits (make
+   clones-check). -DGX_NO_CLONES builds the baseline alone, as
+   ThreadSanitizer does: the loader runs the IFUNC's resolver before TSan's
+   runtime is up, and TSan instruments it. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__GLIBC__) && \
     !defined(__SANITIZE_THREAD__) && !defined(GX_NO_CLONES)
 #define GX_SWEEP __attribute__((target_clones("arch=x86-64-v4", "default"), flatten))
 #elif defined(__GNUC__)

@@ -25,7 +25,7 @@ for f in "$CLI" "$BENCH"; do
   [ -x "$f" ] || { echo "clones: $f is not built"; echo "0 passed, 1 failed"; exit 1; }
 done
 if [ "$(nm "$CLI" | grep -c 'arch_x86_64_v4')" = 0 ]; then   # (not grep -q: nm's SIGPIPE would fail the pipe)
-  echo "clones: $CLI has no x86-64-v4 clones (not GCC on x86-64 Linux, or -DGX_NO_CLONES): nothing to compare"
+  echo "clones: $CLI has no x86-64-v4 clones (not GCC on x86-64 glibc, or -DGX_NO_CLONES): nothing to compare"
   echo "0 passed, 0 failed"; exit 0
 fi
 if ! grep -qw avx512f /proc/cpuinfo; then
