@@ -51,6 +51,10 @@ static void quat_to_C(const double *q, double (*C)[3])
    every channel gets a relative velocity so that 5 iterations are 5 solves. */
 static gx_system_def make_system(size_t L, int friction)
 {
+    /* the draws start afresh: a system is a function of L and friction alone,
+       so the table's row, --profile's and --emit's are one system (they were
+       not: the table's drew on after the sizes before it) */
+    rng = 0x9E3779B97F4A7C15ull;
     gx_system_def d;
     gx_system_def_init(&d);
     d.carrier.mass = 1e5;
