@@ -591,9 +591,9 @@ static int eisel_lemire(uint64_t man, int64_t e10, double *out)
 #endif
 }
 
-/* The number token at p (p[0] is '-' or a digit) into *v; the byte after it,
-   or NULL (error set). */
-static const uchar *parse_number(jp_parser *P, const uchar *p, jp_value *v)
+/* The number token at p (p[0] is '-' or a digit) into *num, and whether it
+   has no fraction or exponent; the byte after it, or NULL (error set). */
+static const uchar *parse_number(jp_parser *P, const uchar *p, double *num, int *is_integer)
 {
     const uchar *s = p, *end = P->end;
     int neg = 0, integer = 1, many = 0;
@@ -697,17 +697,13 @@ static const uchar *parse_number(jp_parser *P, const uchar *p, jp_value *v)
         if (buf != local) P->al.release(P->al.ctx, buf);
         if (bad) return fail(P, s, s, p, "invalid number");
         if (isinf(d)) return fail(P, s, s, p, "number out of range");
-        v->type = JP_NUMBER;
-        v->n = 0;
-        v->is_integer = integer;
-        v->u.num = d;
+        *is_integer = integer;
+        *num = d;
         return p;
     }
 done:
-    v->type = JP_NUMBER;
-    v->n = 0;
-    v->is_integer = integer;
-    v->u.num = neg ? -d : d;
+    *is_integer = integer;
+    *num = neg ? -d : d;
     return p;
 }
 
@@ -858,6 +854,10 @@ static const uchar *literal(jp_parser *P, const uchar *p, const char *lit, size_
 static const uchar *parse_doc(jp_parser *P, jp_value *root)
 {
     const uchar *p = P->beg, *end = P->end;
+    /* v's address is never taken (the tokens' parsers write to locals), so it
+       stays in registers: built in memory field by field, its copy into vals
+       was read back in wider loads than the stores, which could not forward
+       them (a stall at every value) */
     jp_value v;
     jp_frame *f;
     p = skip_ws(p, end);
@@ -872,12 +872,17 @@ static const uchar *parse_doc(jp_parser *P, jp_value *root)
 value:
     if (p == end) return fail(P, p, p, p, "unexpected token");
     switch (*p) {
-    case '"':
-        v.type = JP_STRING;
-        v.is_integer = 0;
-        p = parse_string(P, p, &v.u.str, &v.n);
+    case '"': {
+        const char *str;
+        uint32_t len;
+        p = parse_string(P, p, &str, &len);
         if (!p) return NULL;
+        v.type = JP_STRING;
+        v.n = len;
+        v.is_integer = 0;
+        v.u.str = str;
         goto done;
+    }
     case '-':
     case '0':
     case '1':
@@ -889,9 +894,17 @@ value:
     case '7':
     case '8':
     case '9':
-        p = parse_number(P, p, &v);
+    {
+        double num;
+        int is_integer;
+        p = parse_number(P, p, &num, &is_integer);
         if (!p) return NULL;
+        v.type = JP_NUMBER;
+        v.n = 0;
+        v.is_integer = is_integer;
+        v.u.num = num;
         goto done;
+    }
     case '{':
     case '[':
         if (P->nf == P->max_depth) return fail(P, p, p, p + 1, "maximum nesting depth reached");
