@@ -196,9 +196,9 @@ static int articulate(const gx_load *ld, int nt, int nr, double *M, double (*Y)[
     return 0;
 }
 
-/* K = 𝓜₀ + Σ Ψ_iᵀ P_i Ψ_i, and with P_i = 𝓜_p − Σ_j v_j v_jᵀ each term is
+/* K = 𝓜₀ + Σ Ψ_iᵀ P_i Ψ_i, and with P_i = 𝓜_p − Σ_j y_j y_jᵀ/d_j each term is
    Ψᵀ𝓜_pΨ, the load as if fixed to the carrier (its inertia about the
-   carrier's centre of mass), less the rank-k Σ_j (Ψᵀv_j)(Ψᵀv_j)ᵀ: ten
+   carrier's centre of mass), less the rank-k Σ_j (Ψᵀy_j)(Ψᵀy_j)ᵀ/d_j: ten
    numbers and k outer products rather than two 6×6 products per load.
    The rigid part, with ρ' = ρ − r0 the carrier's centre of mass from the
    load's: m, m ρ', I + m(|ρ'|²E − ρ'ρ'ᵀ). */
