@@ -6,8 +6,11 @@ WARN    := -Wall -Wextra -Wpedantic -Werror -Wshadow -Wwrite-strings -Wundef
 # Instruction scheduling tuned to the CPU that builds, where the compiler
 # can: the instruction set stays the target's (a binary runs wherever the
 # untuned one does, and answers to the same bits); 2-4 % on the solver here
-# (README, Performance). `make TUNE=` builds untuned.
-TUNE    ?= $(shell $(CC) -mtune=native -E -x c /dev/null >/dev/null 2>&1 && echo -mtune=native)
+# (README, Performance). `make TUNE=` builds untuned. The compiler is asked
+# once (:=), not at every command the flags expand in.
+ifeq ($(origin TUNE),undefined)
+TUNE    := $(shell $(CC) -mtune=native -E -x c /dev/null >/dev/null 2>&1 && echo -mtune=native)
+endif
 OPT     ?= -O3 -g $(TUNE)
 CFLAGS  ?=
 BUILD   ?= build
