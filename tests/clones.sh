@@ -35,10 +35,16 @@ fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 reqs=()
+if ! ls "$SHARED"/fixtures/*.request.json >/dev/null 2>&1; then
+  echo "FAIL no fixtures under $SHARED/fixtures (GAUSSRX_SHARED)"; fail=$((fail + 1))
+fi
 for f in "$SHARED"/fixtures/*.request.json "$TOP"/examples/*.json; do [ -f "$f" ] && reqs+=("$f"); done
+# a request that could not be made is a failure, not a case left out (both
+# runs would answer its missing file alike)
 for L in 300 3000; do
-  "$BENCH" --emit "$L" "$tmp/ring-$L.json" >/dev/null && reqs+=("$tmp/ring-$L.json")
-  python3 - "$tmp/ring-$L.json" "$tmp/ring-$L-friction.json" <<'EOF' && reqs+=("$tmp/ring-$L-friction.json")
+  if "$BENCH" --emit "$L" "$tmp/ring-$L.json" >/dev/null; then reqs+=("$tmp/ring-$L.json")
+  else echo "FAIL bench --emit $L"; fail=$((fail + 1)); continue; fi
+  python3 - "$tmp/ring-$L.json" "$tmp/ring-$L-friction.json" <<'EOF' && reqs+=("$tmp/ring-$L-friction.json") || { echo "FAIL the $L-load ring with friction"; fail=$((fail + 1)); }
 import json, sys
 d = json.load(open(sys.argv[1]))
 # Coulomb friction in every joint that has free directions, five iterations
