@@ -436,13 +436,32 @@ static void print_exponent(const row *rows, int nr, int par)
                par ? "all CPUs" : "one thread");
 }
 
+static const char usage_text[] =
+    "usage: bench [--quick] [--max-loads N] [--soyuz FILE] [--soyuz-only]   (the table; about a minute)\n"
+    "       bench --profile L K [friction] [threads N]   (K solves of the table's L-load system)\n"
+    "       bench --profile-file FILE K                  (K solves of a request document's system)\n"
+    "       bench --emit L FILE                          (the L-load system as a request document)\n";
+
+/* A count on the command line: digits only, at least min. */
+static int count_arg(const char *s, unsigned long min, unsigned long *out)
+{
+    char *end;
+    if (!s || !*s || *s == '-') return -1;
+    unsigned long v = strtoul(s, &end, 10);
+    if (*end || v < min) return -1;
+    *out = v;
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     size_t max_loads = 1000000;
     int quick = 0, soyuz_only = 0;
     const char *soyuz = "examples/soyuz.json";
+    unsigned long n_loads, n_reps;
     if (argc == 4 && !strcmp(argv[1], "--emit")) {
-        gx_system_def d = make_system(strtoul(argv[2], NULL, 10), 0);
+        if (count_arg(argv[2], 1, &n_loads)) { fputs(usage_text, stderr); return 2; }
+        gx_system_def d = make_system(n_loads, 0);
         FILE *f = fopen(argv[3], "w");
         if (!f) { perror(argv[3]); return 1; }
         emit(&d, f);
@@ -453,20 +472,25 @@ int main(int argc, char **argv)
     if (argc >= 4 && !strcmp(argv[1], "--profile")) {
         int friction = 0;
         unsigned threads = 1;
+        unsigned long t;
+        if (count_arg(argv[2], 1, &n_loads) || count_arg(argv[3], 1, &n_reps)) { fputs(usage_text, stderr); return 2; }
         for (int i = 4; i < argc; i++) {
             if (!strcmp(argv[i], "friction")) friction = 1;
-            else if (!strcmp(argv[i], "threads") && i + 1 < argc) threads = (unsigned)strtoul(argv[++i], NULL, 10);
-            else { fprintf(stderr, "usage: bench --profile L K [friction] [threads N]\n"); return 2; }
+            else if (!strcmp(argv[i], "threads") && i + 1 < argc && !count_arg(argv[i + 1], 0, &t) && t <= GX_THREADS_MAX) {
+                threads = (unsigned)t;
+                i++;
+            } else { fputs(usage_text, stderr); return 2; }
         }
-        gx_system_def d = make_system(strtoul(argv[2], NULL, 10), friction);
+        gx_system_def d = make_system(n_loads, friction);
         d.options.threads = threads;
         gx_error err;
         gx_system *sys = gx_system_new(&d, &err);
+        if (!sys) { fprintf(stderr, "L=%lu: %s at %s\n", n_loads, err.message, err.pointer); return 1; }
         gx_solution *sol = gx_solution_new();
-        long k = strtol(argv[3], NULL, 10);
+        long k = (long)n_reps;
         /* the first solve grows the solution's memory (page faults): timed apart */
         double t0 = now();
-        gx_solve(sys, sol, NULL);
+        if (gx_solve(sys, sol, &err) != GX_OK) { fprintf(stderr, "L=%lu: %s\n", n_loads, err.message); return 1; }
         double first = now() - t0;
         t0 = now();
         for (long i = 1; i < k; i++) gx_solve(sys, sol, NULL);
@@ -484,6 +508,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc == 4 && !strcmp(argv[1], "--profile-file")) {
+        if (count_arg(argv[3], 1, &n_reps)) { fputs(usage_text, stderr); return 2; }
         size_t n;
         char *json = read_file(argv[2], &n);
         gx_limits lim = {0};
@@ -491,7 +516,7 @@ int main(int argc, char **argv)
         gx_system *sys = json ? gx_decode(json, n, &lim, &err) : NULL;
         if (!sys) { fprintf(stderr, "%s: cannot decode\n", argv[2]); return 1; }
         gx_solution *sol = gx_solution_new();
-        long k = strtol(argv[3], NULL, 10);
+        long k = (long)n_reps;
         double t0 = now();
         for (long i = 0; i < k; i++) gx_solve(sys, sol, NULL);
         printf("%.3e s per solve\n", (now() - t0) / (double)k);
@@ -501,10 +526,21 @@ int main(int argc, char **argv)
         return 0;
     }
     for (int i = 1; i < argc; i++) {
+        unsigned long v;
         if (!strcmp(argv[i], "--quick")) quick = 1;
-        else if (!strcmp(argv[i], "--max-loads") && i + 1 < argc) max_loads = strtoul(argv[++i], NULL, 10);
-        else if (!strcmp(argv[i], "--soyuz") && i + 1 < argc) soyuz = argv[++i];
+        else if (!strcmp(argv[i], "--max-loads") && i + 1 < argc && !count_arg(argv[i + 1], 1, &v)) {
+            max_loads = v;
+            i++;
+        } else if (!strcmp(argv[i], "--soyuz") && i + 1 < argc) soyuz = argv[++i];
         else if (!strcmp(argv[i], "--soyuz-only")) soyuz_only = 1;
+        else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            fputs(usage_text, stdout);
+            return 0;
+        } else {
+            /* an unknown or malformed option, not a minute-long table run without it */
+            fprintf(stderr, "bench: unexpected argument '%s'\n%s", argv[i], usage_text);
+            return 2;
+        }
     }
     if (soyuz_only) {
         soyuz_shares(soyuz);
