@@ -407,9 +407,30 @@ typedef struct factor_sums {
     gx_psum ks, ts, rs;
 } factor_sums;
 
-/* The second half: load i's share of K, of the bounds and of the right-hand side. */
+/* The largest trace of a D_i⁻¹ and the first load (in the loads' order) that
+   has it, whatever order the loads are factored in. */
+static inline void note_trace(factor_sums *fs, double tr, size_t i)
+{
+    if (tr > fs->dinv || (tr == fs->dinv && i < fs->dinv_load)) {
+        fs->dinv = tr;
+        fs->dinv_load = i;
+    }
+}
+
+/* Load i's share of the bounds of the condition estimate: the column sums s of
+   |H| and ‖A‖₁'s bound, in the loads' order (s is summed). */
+static inline void load_bounds(const struct gx_system *sys, const gx_layout *L, size_t i, int n, factor_sums *fs)
+{
+    const gx_load *ld = &sys->loads[i];
+    double row = block_norms(ld, L, i, n, fs->s);
+    fs->anorm = row > fs->anorm ? row : fs->anorm;
+    double rr = v3_dot(ld->r0, ld->r0);
+    fs->r0max = rr > fs->r0max ? rr : fs->r0max;
+}
+
+/* The second half: load i's share of K, of the right-hand side and (bounds) of the bounds. */
 static GX_ALWAYS_INLINE void finish_load(gx_factor *F, const struct gx_system *sys, const gx_layout *L,
-                                         const pending *c, double *b, factor_sums *fs)
+                                         const pending *c, double *b, factor_sums *fs, int bounds)
 {
     size_t i = c->i;
     int n = c->n, ball = c->ball;
@@ -417,14 +438,8 @@ static GX_ALWAYS_INLINE void finish_load(gx_factor *F, const struct gx_system *s
     const double *M = P_of(F, i);
     double tr = M[TRI(0, 0)] + M[TRI(1, 1)] + M[TRI(2, 2)];
     if (!ball) tr = tr + M[TRI(3, 3)] + M[TRI(4, 4)] + M[TRI(5, 5)];
-    if (tr > fs->dinv) {
-        fs->dinv = tr;
-        fs->dinv_load = i;
-    }
-    double row = block_norms(ld, L, i, n, fs->s);
-    fs->anorm = row > fs->anorm ? row : fs->anorm;
-    double rr = v3_dot(ld->r0, ld->r0);
-    fs->r0max = rr > fs->r0max ? rr : fs->r0max;
+    note_trace(fs, tr, i);
+    if (bounds) load_bounds(sys, L, i, n, fs);
     F->ball[i] = (unsigned char)ball;
     if (ball) {
         add_shifted_ball(fs->ks.cur, M, ld->r0);
@@ -442,6 +457,334 @@ static GX_ALWAYS_INLINE void finish_load(gx_factor *F, const struct gx_system *s
     }
     gx_ps_next(&fs->ks);
 }
+
+/* Loads factored side by side: GX_LANES loads of one shape (the same free
+   directions ft, fr, so the same loops) in the lanes of GCC's vector types,
+   each lane doing one load's arithmetic of the kernels above in their order,
+   so that P_i, P_iβ_i and b_i come out to the bit the same. Only the sums into
+   K, t and the rigid terms are taken in another order: each lane sums its
+   loads over GX_PS_BLOCK groups, and each lane's sum joins gx_psum's as a
+   block (gx_ps_add_block). The loads' fields are read from their records
+   eight doubles at a time and transposed into lanes (an element at a time,
+   the gathers cost what the lanes saved). A ball joint, dual rows and stuck
+   friction channels go by the kernels above, as do the loads of a shape too
+   few in a chunk to fill GX_LANE_MIN lanes, and chunks of fewer than
+   GX_LANES_FROM loads. Interleaved against the build before, from varied
+   paths: 64 loads 0.974 of the time, 256 0.921, 1,024 0.918, 2,048 0.914,
+   8,192 0.892, 16,384 0.940, 65,536 1.01 (from the memory); the Soyuz-like
+   solve, whose loads all go by the kernels above, 1.02 (1.00 with the lanes
+   compiled out, -DGX_NO_LANES: where the code lies). */
+#if defined(__GNUC__) && !defined(__clang__) && !defined(GX_NO_LANES)   /* __builtin_shuffle: GCC's */
+#define GX_LANES 8
+#define GX_LANE_MIN 4
+#define GX_LANES_FROM 16
+typedef double lane_v __attribute__((vector_size(8 * GX_LANES)));
+typedef long long lane_m __attribute__((vector_size(8 * GX_LANES)));
+
+/* a field's place in a record, in doubles (gx_load is 64-byte aligned) */
+#define LOFF(f) (offsetof(gx_load, f) / sizeof(double))
+#define REC_DOUBLES (sizeof(gx_load) / sizeof(double))
+#define REC_WINDOWS ((REC_DOUBLES + 7) / 8)
+_Static_assert(sizeof(gx_load) % 64 == 0, "records read eight doubles at a time stay inside them");
+_Static_assert(offsetof(gx_load, m) % sizeof(double) == 0 && offsetof(gx_load, I) % sizeof(double) == 0 &&
+                   offsetof(gx_load, Bv) % sizeof(double) == 0 && offsetof(gx_load, Fv) % sizeof(double) == 0,
+               "the fields the lanes read are doubles in place");
+
+typedef struct lane_group {
+    int m;                      /* lanes filled */
+    size_t idx[GX_LANES];
+} lane_group;
+
+enum { LS_K = 0, LS_R = NTRI, LS_T = NTRI + 10, LS_N = NTRI + 16 };
+typedef struct lane_state {
+    lane_group g[16];           /* by shape: 4 ft + fr */
+    lane_v acc[LS_N];           /* the block's K (lower triangle), rigid sums and t, lane by lane */
+    int steps;                  /* groups in the block (acc is cleared at its first) */
+    size_t bad_load;            /* the first load whose block failed (SIZE_MAX: none) */
+    int bad;
+} lane_state;
+
+static inline int lane_shape(const gx_load *ld, const gx_layout *L, size_t i)
+{
+    if (ld->dual || L->stick_v[i] || L->stick_w[i]) return -1;
+    if (ld->nfv == 0 && ld->nfw == 3) return -1;   /* a ball joint: articulate_ball */
+    return 4 * ld->nfv + ld->nfw;
+}
+
+/* the block's sums, lane by lane, as blocks of the chunk's */
+static void lanes_flush(lane_state *ls, factor_sums *fs)
+{
+    if (!ls->steps) return;
+    double t[GX_LANES][LS_N];
+    for (int e = 0; e < LS_N; e++)
+        for (int l = 0; l < GX_LANES; l++) t[l][e] = ls->acc[e][l];
+    for (int l = 0; l < GX_LANES; l++) {
+        gx_ps_add_block(&fs->ks, t[l] + LS_K);
+        gx_ps_add_block(&fs->rs, t[l] + LS_R);
+        gx_ps_add_block(&fs->ts, t[l] + LS_T);
+    }
+    ls->steps = 0;
+}
+
+/* Functions here take and return vectors through pointers: by value, their
+   ABI would depend on the vector extensions enabled (GCC warns, -Wpsabi). */
+
+/* 𝓜_p of each lane's load, as pole_inertia and gx_pole_blocks form it */
+static GX_ALWAYS_INLINE void lanes_pole_inertia(const lane_v *mp, const lane_v *In, const lane_v *r, lane_v *M)
+{
+    const lane_v z = {0}, m = *mp;
+    lane_v rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j <= i; j++) {
+            M[TRI(i, j)] = i == j ? m : z;
+            M[TRI(3 + i, 3 + j)] = In[3 * i + j] + m * ((i == j ? rr : z) - r[i] * r[j]);
+        }
+    lane_v mn = -m;
+    lane_v B[3][3] = {{z, mn * r[2], m * r[1]}, {m * r[2], z, mn * r[0]}, {mn * r[1], m * r[0], z}};
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) M[TRI(3 + a, b)] = B[b][a];
+}
+
+#define LSYM(p, a, c) ((a) >= (c) ? (p)[TRI((a), (c))] : (p)[TRI((c), (a))])
+
+/* articulate's arithmetic (ldl_small's within it) in lanes; *ok is all ones
+   in a lane whose pivots all passed */
+static GX_ALWAYS_INLINE void lanes_articulate(int ft, int fr, const lane_v (*d)[3], lane_v *M, lane_v (*Y)[6],
+                                              lane_v *dinv, lane_m *ok)
+{
+    int k = ft + fr;
+    lane_v U[6][6], G[6][6], t[6][6], Z[6][6];
+    for (int j = 0; j < k; j++) {
+        int o = j < ft ? 0 : 3;
+        for (int c = 0; c < 6; c++)
+            U[j][c] = LSYM(M, c, o) * d[j][0] + LSYM(M, c, o + 1) * d[j][1] + LSYM(M, c, o + 2) * d[j][2];
+    }
+    for (int a = 0; a < k; a++) {
+        int o = a < ft ? 0 : 3;
+        for (int b = 0; b <= a; b++) G[a][b] = d[a][0] * U[b][o] + d[a][1] * U[b][o + 1] + d[a][2] * U[b][o + 2];
+    }
+    const lane_v z = {0}, one = z + 1.0, big = z + DBL_MAX;
+    lane_m good = ~(lane_m){0};
+    for (int j = 0; j < k; j++) {
+        for (int l = 0; l < j; l++) {
+            lane_v s = G[j][l];
+            for (int m = 0; m < l; m++) s -= t[j][m] * G[l][m];
+            t[j][l] = s;
+            G[j][l] = s * G[l][l];
+        }
+        lane_v dj = G[j][j];
+        for (int l = 0; l < j; l++) dj -= t[j][l] * G[j][l];
+        good &= (dj > z) & (dj <= big);   /* ldl_small's d > 0 and finite */
+        G[j][j] = one / dj;
+    }
+    *ok = good;
+    for (int j = 0; j < k; j++) {
+        dinv[j] = G[j][j];
+        for (int c = 0; c < 6; c++) {
+            lane_v s = U[j][c];
+            for (int l = 0; l < j; l++) s -= G[j][l] * Y[l][c];
+            Y[j][c] = s;
+            Z[j][c] = s * dinv[j];
+        }
+    }
+    /* downdate's sums, grouped as it groups them */
+    switch (k) {
+    case 0:
+        break;
+    case 1:
+        for (int a = 0; a < 6; a++)
+            for (int b = 0; b <= a; b++) M[TRI(a, b)] -= Y[0][a] * Z[0][b];
+        break;
+    case 2:
+        for (int a = 0; a < 6; a++)
+            for (int b = 0; b <= a; b++) M[TRI(a, b)] -= Y[0][a] * Z[0][b] + Y[1][a] * Z[1][b];
+        break;
+    case 3:
+        for (int a = 0; a < 6; a++)
+            for (int b = 0; b <= a; b++)
+                M[TRI(a, b)] -= Y[0][a] * Z[0][b] + Y[1][a] * Z[1][b] + Y[2][a] * Z[2][b];
+        break;
+    default:
+        for (int j = 0; j < k; j++)
+            for (int a = 0; a < 6; a++)
+                for (int b = 0; b <= a; b++) M[TRI(a, b)] -= Y[j][a] * Z[j][b];
+    }
+}
+
+/* eight rows of eight doubles into their eight columns: out[j][l] = r[l][j] */
+static GX_ALWAYS_INLINE void lanes_transpose(const lane_v *r, lane_v *out)
+{
+    const lane_m lo = {0, 8, 2, 10, 4, 12, 6, 14}, hi = {1, 9, 3, 11, 5, 13, 7, 15};
+    const lane_m plo = {0, 1, 8, 9, 4, 5, 12, 13}, phi = {2, 3, 10, 11, 6, 7, 14, 15};
+    const lane_m qlo = {0, 1, 2, 3, 8, 9, 10, 11}, qhi = {4, 5, 6, 7, 12, 13, 14, 15};
+    lane_v t[8], u[8];
+    for (int k = 0; k < 8; k += 2) {
+        t[k] = __builtin_shuffle(r[k], r[k + 1], lo);
+        t[k + 1] = __builtin_shuffle(r[k], r[k + 1], hi);
+    }
+    for (int k = 0; k < 8; k += 4) {
+        u[k] = __builtin_shuffle(t[k], t[k + 2], plo);
+        u[k + 2] = __builtin_shuffle(t[k], t[k + 2], phi);
+        u[k + 1] = __builtin_shuffle(t[k + 1], t[k + 3], plo);
+        u[k + 3] = __builtin_shuffle(t[k + 1], t[k + 3], phi);
+    }
+    for (int j = 0; j < 4; j++) {
+        out[j] = __builtin_shuffle(u[j], u[j + 4], qlo);
+        out[j + 4] = __builtin_shuffle(u[j], u[j + 4], qhi);
+    }
+}
+
+/* a × b in lanes, v3_cross's order */
+static inline void lcross(lane_v *o, const lane_v *a, const lane_v *b)
+{
+    lane_v x = a[1] * b[2] - a[2] * b[1];
+    lane_v y = a[2] * b[0] - a[0] * b[2];
+    lane_v w = a[0] * b[1] - a[1] * b[0];
+    o[0] = x;
+    o[1] = y;
+    o[2] = w;
+}
+
+/* The loads of group g, of shape ft, fr (their rows are their records' Bv
+   and Bw, laid out already: not dual, nothing stuck): P_i into F->P, their
+   shares of K, of the rigid sums and (b given) of t into ls->acc, their rows
+   b_i and P_iβ_i. Lanes past g->m compute lane 0's load again and add
+   nothing. Out of line and cloned like the sweeps: inlined, it made the
+   chunk function large enough to slow the small systems' solves (the
+   Soyuz-like 1.13). */
+GX_SWEEP static void lanes_factor(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *b, int ft,
+                                  int fr, const lane_group *g, lane_state *ls, factor_sums *fs)
+{
+    int k = ft + fr, nt = 3 - ft, n = nt + 3 - fr;
+    const double *rec[GX_LANES];
+    lane_v act = {0};
+    lane_m axv = {0}, axw = {0};
+    for (int l = 0; l < GX_LANES; l++) {
+        size_t i = g->idx[l < g->m ? l : 0];
+        rec[l] = (const double *)&sys->loads[i];
+        act[l] = l < g->m ? 1.0 : 0.0;
+        axv[l] = (L->ax[i] & GX_AX_V) ? -1 : 0;
+        axw[l] = (L->ax[i] & GX_AX_W) ? -1 : 0;
+    }
+    /* W[w][j]: double 8w + j of each lane's record, for the windows read */
+    lane_v W[REC_WINDOWS][8];
+    size_t last = fr ? LOFF(Fw) + 3 * (size_t)fr - 1 : ft ? LOFF(Fv) + 3 * (size_t)ft - 1 : LOFF(I) + 8;
+    size_t rows_from = LOFF(Bv) / 8, rows_to = (LOFF(Bw) + 8) / 8;
+    for (size_t w = 0; w < REC_WINDOWS; w++) {
+        if (w > last / 8 && (!b || w < rows_from || w > rows_to)) continue;
+        lane_v r[8];
+        for (int l = 0; l < GX_LANES; l++) memcpy(&r[l], rec[l] + 8 * w, sizeof r[l]);
+        lanes_transpose(r, W[w]);
+    }
+#define FLD(f) W[(f) / 8][(f) % 8]
+    lane_v m = FLD(LOFF(m)), In[9], rho[3], r0[3], d[6][3], al[3], aw[3], cv[3], cw[3], e[6][3];
+    for (int c = 0; c < 9; c++) In[c] = FLD(LOFF(I) + c);
+    for (int c = 0; c < 3; c++) {
+        r0[c] = FLD(LOFF(r0) + c);
+        rho[c] = FLD(LOFF(rho) + c);
+        al[c] = FLD(LOFF(a_lin) + c);
+        aw[c] = FLD(LOFF(a_ang) + c);
+        cv[c] = FLD(LOFF(cv) + c);
+        cw[c] = FLD(LOFF(cw) + c);
+    }
+    for (int j = 0; j < ft; j++)
+        for (int c = 0; c < 3; c++) d[j][c] = FLD(LOFF(Fv) + 3 * j + c);
+    for (int j = 0; j < fr; j++)
+        for (int c = 0; c < 3; c++) d[ft + j][c] = FLD(LOFF(Fw) + 3 * j + c);
+    if (b)
+        for (int r = 0; r < n; r++)
+            for (int c = 0; c < 3; c++) e[r][c] = r < nt ? FLD(LOFF(Bv) + 3 * r + c) : FLD(LOFF(Bw) + 3 * (r - nt) + c);
+#undef FLD
+    lane_v M[NTRI], Y[6][6], dinv[6];
+    lane_m ok;
+    lanes_pole_inertia(&m, In, rho, M);
+    lanes_articulate(ft, fr, (const lane_v (*)[3])d, M, Y, dinv, &ok);
+    for (int l = 0; l < g->m; l++) {
+        if (ok[l]) continue;
+        /* the kernels above tell which free direction failed */
+        pending pd;
+        size_t i = g->idx[l];
+        int bad = articulate_load(F, sys, L, i, n, &pd);
+        if (bad && i < ls->bad_load) {
+            ls->bad_load = i;
+            ls->bad = bad;
+        }
+    }
+    if (ls->bad_load != SIZE_MAX) return;
+    if (ls->steps == 0)
+        for (int c = 0; c < LS_N; c++) ls->acc[c] = (lane_v){0};
+    lane_v tr = M[TRI(0, 0)] + M[TRI(1, 1)] + M[TRI(2, 2)];
+    tr = tr + M[TRI(3, 3)] + M[TRI(4, 4)] + M[TRI(5, 5)];
+    {   /* add_rigid */
+        lane_v p[3], *c = ls->acc + LS_R;
+        for (int a = 0; a < 3; a++) p[a] = rho[a] - r0[a];
+        lane_v pp = p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
+        c[0] += m * act;
+        c[1] += (m * p[0]) * act;
+        c[2] += (m * p[1]) * act;
+        c[3] += (m * p[2]) * act;
+        c[4] += (In[0] + m * (pp - p[0] * p[0])) * act;
+        c[5] += (In[1] - m * p[0] * p[1]) * act;
+        c[6] += (In[2] - m * p[0] * p[2]) * act;
+        c[7] += (In[4] + m * (pp - p[1] * p[1])) * act;
+        c[8] += (In[5] - m * p[1] * p[2]) * act;
+        c[9] += (In[8] + m * (pp - p[2] * p[2])) * act;
+    }
+    for (int j = 0; j < k; j++) {   /* sub_free */
+        lane_v gg[6], h[6], t[3];
+        lcross(t, r0, Y[j]);
+        for (int a = 0; a < 3; a++) {
+            gg[a] = Y[j][a];
+            gg[3 + a] = Y[j][3 + a] + t[a];
+        }
+        for (int a = 0; a < 6; a++) h[a] = gg[a] * dinv[j] * act;
+        for (int a = 0; a < 6; a++)
+            for (int c = 0; c <= a; c++) ls->acc[LS_K + TRI(a, c)] -= gg[a] * h[c];
+    }
+    lane_v bro[6], pb[6];
+    if (b) {   /* gx_xi without friction, then rhs_load */
+        lane_v xi[6], t[3], a0w[3], a0l[3], nx[6];
+        for (int a = 0; a < 3; a++) {
+            a0l[a] = (lane_v){0} + sys->a0[a];
+            a0w[a] = (lane_v){0} + sys->a0[3 + a];
+        }
+        lcross(t, aw, rho);
+        for (int a = 0; a < 3; a++) xi[a] = al[a] + t[a];
+        lcross(t, a0w, r0);
+        for (int a = 0; a < 3; a++) xi[a] = ((xi[a] - t[a]) - a0l[a]) + cv[a];
+        for (int a = 0; a < 3; a++) xi[3 + a] = (aw[a] - a0w[a]) + cw[a];
+        for (int a = 0; a < 6; a++) nx[a] = -xi[a];
+        for (int r = 0; r < n; r++) {
+            int o = r < nt ? 0 : 3;
+            lane_v dot = e[r][0] * nx[o] + e[r][1] * nx[o + 1] + e[r][2] * nx[o + 2];
+            /* gx_rows_dot copies a group that is the carrier's axes */
+            lane_m ax = r < nt ? axv : axw;
+            lane_v cp = nx[o + (r < nt ? r : r - nt)];
+            bro[r] = (lane_v)(((lane_m)cp & ax) | ((lane_m)dot & ~ax));
+        }
+        for (int a = 0; a < 6; a++)
+            pb[a] = LSYM(M, a, 0) * nx[0] + LSYM(M, a, 1) * nx[1] + LSYM(M, a, 2) * nx[2] + LSYM(M, a, 3) * nx[3] +
+                    LSYM(M, a, 4) * nx[4] + LSYM(M, a, 5) * nx[5];
+        lcross(t, r0, pb);
+        for (int a = 0; a < 3; a++) {
+            ls->acc[LS_T + a] -= pb[a] * act;
+            ls->acc[LS_T + 3 + a] -= (pb[3 + a] + t[a]) * act;
+        }
+    }
+    for (int l = 0; l < g->m; l++) {
+        size_t i = g->idx[l];
+        double *P = F->P + NTRI * i;
+        for (int c = 0; c < NTRI; c++) P[c] = M[c][l];
+        F->ball[i] = 0;
+        note_trace(fs, tr[l], i);
+        if (!b) continue;
+        double *bi = b + L->off[i], *pbi = F->pb + 6 * i;
+        for (int r = 0; r < n; r++) bi[r] = bro[r][l];
+        for (int a = 0; a < 6; a++) pbi[a] = pb[a][l];
+    }
+    if (++ls->steps == GX_PS_BLOCK) lanes_flush(ls, fs);
+}
+#endif
 
 /* One chunk's share of the factor pass (factor_part), and the first load
    whose block failed, if one did (bad its free direction). */
@@ -467,10 +810,123 @@ static inline void chunk_laid_out(gx_layout *L, size_t c, size_t next, size_t he
     L->chunk_held[c + 1] = L->chunk_held[c] + held;
 }
 
+#ifdef GX_LANES
+/* The loads by the kernels above where the lanes run, software-pipelined as
+   in factor_chunk (the bounds are summed as the loads are met). */
+typedef struct scalar_pipe {
+    pending pd[2];
+    int cur, have;
+} scalar_pipe;
+
+static GX_ALWAYS_INLINE int scalar_load(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *b,
+                                        size_t i, int n, scalar_pipe *sp, factor_sums *fs)
+{
+    int bad = articulate_load(F, sys, L, i, n, &sp->pd[sp->cur]);
+    if (bad) return bad;
+    if (sp->have) finish_load(F, sys, L, &sp->pd[sp->cur ^ 1], b, fs, 0);
+    sp->have = 1;
+    sp->cur ^= 1;
+    return 0;
+}
+
+/* factor_chunk's loop where the chunk is large enough for lanes: the loads of
+   each shape queued until GX_LANES are there, the others by the kernels
+   above. Out of line and cloned like the sweeps, so that factor_chunk's loop
+   for the small systems stays as it was (folded into one function, the
+   Soyuz-like solve took 1.04 of its time even with the lanes compiled out).
+   Returns the first failing load's free direction + 1 (its index in
+   *bad_load), or 0. */
+GX_SWEEP static int factor_loads_lanes(gx_factor *F, const struct gx_system *sys, gx_layout *L, double *b, size_t c,
+                                       size_t i0, size_t i1, factor_sums *fs, size_t *next_row, size_t *held_out,
+                                       size_t *bad_load)
+{
+    scalar_pipe sp;
+    sp.cur = sp.have = 0;
+    int bad = 0;
+    lane_state ls;   /* no initialiser: acc is cleared where a block starts */
+    for (int s = 0; s < 16; s++) ls.g[s].m = 0;
+    ls.steps = 0;
+    ls.bad_load = SIZE_MAX;
+    ls.bad = 0;
+    *bad_load = SIZE_MAX;
+    int in_order = L->in_order;
+    size_t next = L->chunk_row[c], end = in_order ? SIZE_MAX : L->chunk_row[c + 1], held = 0;
+    for (size_t i = i0; i < i1; i++) {
+        gx_prefetch_load(sys, i, GX_LOAD_LINE(Bw));
+        next = gx_layout_load(L, sys, i, next, end);
+        held += L->held[i];
+        int n = lay_rows(L, i);
+        if (!n || bad) continue;   /* after a failed block, the layout alone */
+        load_bounds(sys, L, i, n, fs);
+        int shape = lane_shape(&sys->loads[i], L, i);
+        if (shape >= 0) {
+            lane_group *g = &ls.g[shape];
+            g->idx[g->m++] = i;
+            if (g->m == GX_LANES) {
+                lanes_factor(F, sys, L, b, shape >> 2, shape & 3, g, &ls, fs);
+                g->m = 0;
+                if (ls.bad) { bad = ls.bad; *bad_load = ls.bad_load; }
+            }
+            continue;
+        }
+        int bd = scalar_load(F, sys, L, b, i, n, &sp, fs);
+        if (bd) { bad = bd; *bad_load = i; }
+    }
+    /* the part-filled groups, in lanes or by the kernels above */
+    for (int s = 0; s < 16 && !bad; s++) {
+        lane_group *g = &ls.g[s];
+        if (g->m >= GX_LANE_MIN) {
+            lanes_factor(F, sys, L, b, s >> 2, s & 3, g, &ls, fs);
+            if (ls.bad) { bad = ls.bad; *bad_load = ls.bad_load; }
+        } else {
+            for (int l = 0; l < g->m && !bad; l++) {
+                int bd = scalar_load(F, sys, L, b, g->idx[l], lay_rows(L, g->idx[l]), &sp, fs);
+                if (bd) { bad = bd; *bad_load = g->idx[l]; }
+            }
+        }
+        g->m = 0;
+    }
+    if (!bad) {
+        lanes_flush(&ls, fs);
+        if (sp.have) finish_load(F, sys, L, &sp.pd[sp.cur ^ 1], b, fs, 0);
+    } else {
+        /* the loads went out of order (lanes by shape): the first that fails
+           in their order, as one pass in order finds it, is at or before *bad_load */
+        for (size_t i = i0; i < *bad_load; i++) {
+            int n = lay_rows(L, i);
+            pending pd;
+            int bd = n ? articulate_load(F, sys, L, i, n, &pd) : 0;
+            if (bd) {
+                bad = bd;
+                *bad_load = i;
+                break;
+            }
+        }
+    }
+    *next_row = next;
+    *held_out = held;
+    return bad;
+}
+#endif
+
+/* A chunk's sums into its slot. */
+static void chunk_sums(factor_part *out, const factor_sums *fs)
+{
+    for (int k = 0; k < 6; k++) out->s[k] = fs->s[k];
+    out->r0max = fs->r0max;
+    out->anorm = fs->anorm;
+    out->dinv = fs->dinv;
+    out->dinv_load = fs->dinv_load;
+    gx_ps_total(&fs->ks, out->ks);
+    gx_ps_total(&fs->rs, out->rs);
+    gx_ps_total(&fs->ts, out->ts);
+}
+
 /* The loads [i0, i1) of chunk c: their rows laid out from the chunk's first
    (gx_layout_marks found it), P_i, and their sums. Software-pipelined: load
    i's articulation, whose pivots are a chain of square roots and divisions,
-   is issued before load i−1's sums, which then do not wait on it. */
+   is issued before load i−1's sums, which then do not wait on it. From
+   GX_LANES_FROM loads a chunk, factor_loads_lanes. */
 GX_SWEEP static void factor_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const factor_job *j = ctx;
@@ -488,6 +944,21 @@ GX_SWEEP static void factor_chunk(void *ctx, size_t c, size_t i0, size_t i1)
     gx_ps_init(&fs.ts, 6);
     gx_ps_init(&fs.rs, 10);
     out->bad = 0;
+#ifdef GX_LANES
+    if (i1 - i0 >= GX_LANES_FROM) {
+        size_t next, held, bad_load;
+        int bad = factor_loads_lanes(F, sys, L, b, c, i0, i1, &fs, &next, &held, &bad_load);
+        out->rows_end = next;
+        if (L->in_order) chunk_laid_out(L, c, next, held);
+        if (bad) {
+            out->bad = bad;
+            out->bad_load = bad_load;
+            return;
+        }
+        chunk_sums(out, &fs);
+        return;
+    }
+#endif
     pending pd[2];
     int cur = 0, have = 0;
     int in_order = L->in_order;
@@ -506,21 +977,14 @@ GX_SWEEP static void factor_chunk(void *ctx, size_t c, size_t i0, size_t i1)
             if (in_order) chunk_laid_out(L, c, next, held);
             return;
         }
-        if (have) finish_load(F, sys, L, &pd[cur ^ 1], b, &fs);
+        if (have) finish_load(F, sys, L, &pd[cur ^ 1], b, &fs, 1);
         have = 1;
         cur ^= 1;
     }
-    if (have) finish_load(F, sys, L, &pd[cur ^ 1], b, &fs);
+    if (have) finish_load(F, sys, L, &pd[cur ^ 1], b, &fs, 1);
     out->rows_end = next;
     if (in_order) chunk_laid_out(L, c, next, held);
-    for (int k = 0; k < 6; k++) out->s[k] = fs.s[k];
-    out->r0max = fs.r0max;
-    out->anorm = fs.anorm;
-    out->dinv = fs.dinv;
-    out->dinv_load = fs.dinv_load;
-    gx_ps_total(&fs.ks, out->ks);
-    gx_ps_total(&fs.rs, out->rs);
-    gx_ps_total(&fs.ts, out->ts);
+    chunk_sums(out, &fs);
 }
 
 /* The chunks' sums in their order: the bounds as one pass takes them (the

@@ -49,6 +49,19 @@ static inline void gx_ps_next(gx_psum *p)
     }
 }
 
+/* A sum formed elsewhere (blk, of any number of terms) as a block of its
+   own: the block in progress is closed first, however many terms it holds. */
+static inline void gx_ps_add_block(gx_psum *p, const double *blk)
+{
+    if (p->in_block) {
+        p->in_block = GX_PS_BLOCK - 1;
+        gx_ps_next(p);
+    }
+    for (int j = 0; j < p->n; j++) p->cur[j] = blk[j];
+    p->in_block = GX_PS_BLOCK - 1;
+    gx_ps_next(p);
+}
+
 static inline void gx_ps_total(const gx_psum *p, double *out)
 {
     for (int j = 0; j < p->n; j++) out[j] = p->cur[j];

@@ -205,6 +205,39 @@ static void test_a_bad_block_in_a_middle_chunk_is_refused(void **state)
     tl_system_def_free(&def);
 }
 
+/* gx_ps_add_block (the factor's lanes hand their sums over as blocks): a
+   block joins whatever the block in progress holds, which is closed, not
+   lost; and blocks and terms mixed sum as one pass would (integers: exact). */
+static void test_blocks_join_the_pairwise_sums(void **state)
+{
+    (void)state;
+    for (int before = 0; before < 3 * GX_PS_BLOCK; before += 7) {
+        gx_psum p;
+        gx_ps_init(&p, 6);
+        double want[6] = {0, 0, 0, 0, 0, 0};
+        long t = 1;
+        for (int round = 0; round < 40; round++) {
+            for (int i = 0; i < before + round % 5; i++, t++) {
+                for (int k = 0; k < 6; k++) {
+                    p.cur[k] += (double)(t * (k + 1));
+                    want[k] += (double)(t * (k + 1));
+                }
+                gx_ps_next(&p);
+            }
+            double blk[6];
+            for (int k = 0; k < 6; k++) {
+                blk[k] = (double)(1000 * round + k);
+                want[k] += blk[k];
+            }
+            gx_ps_add_block(&p, blk);
+        }
+        double got[6];
+        gx_ps_total(&p, got);
+        for (int k = 0; k < 6; k++)
+            if (got[k] != want[k]) fail_msg("%d terms before each block: sum %d is %.17g, not %.17g", before, k, got[k], want[k]);
+    }
+}
+
 /* gx_cs_sum over chunks of gx_psum totals against gx_psum over every term at once. */
 static void test_chunked_pairwise_sums_are_the_single_pass(void **state)
 {
@@ -283,6 +316,7 @@ int main(void)
         cmocka_unit_test(test_the_answers_do_not_depend_on_the_threads),
         cmocka_unit_test(test_small_systems_stay_on_one_thread),
         cmocka_unit_test(test_chunked_pairwise_sums_are_the_single_pass),
+        cmocka_unit_test(test_blocks_join_the_pairwise_sums),
         cmocka_unit_test(test_the_chunks_grow_with_the_system),
         cmocka_unit_test(test_a_bad_block_in_a_middle_chunk_is_refused),
     };
