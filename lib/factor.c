@@ -22,6 +22,7 @@
 #include "pole.h"
 
 #include <float.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <lapacke.h>
 #undef I   /* complex.h's, through lapacke.h: gx_load has a field I */
@@ -474,7 +475,7 @@ static GX_ALWAYS_INLINE void finish_load(gx_factor *F, const struct gx_system *s
    8,192 0.892, 16,384 0.940, 65,536 1.01 (from the memory); the Soyuz-like
    solve, whose loads all go by the kernels above, 1.02 (1.00 with the lanes
    compiled out, -DGX_NO_LANES: where the code lies). */
-#if defined(__GNUC__) && !defined(__clang__) && !defined(GX_NO_LANES)   /* __builtin_shuffle: GCC's */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(GX_NO_LANES)   /* __builtin_shuffle: GCC's */
 #define GX_LANES 8
 #define GX_LANE_MIN 4
 #define GX_LANES_FROM 16
@@ -489,6 +490,29 @@ _Static_assert(sizeof(gx_load) % 64 == 0, "records read eight doubles at a time 
 _Static_assert(offsetof(gx_load, m) % sizeof(double) == 0 && offsetof(gx_load, I) % sizeof(double) == 0 &&
                    offsetof(gx_load, Bv) % sizeof(double) == 0 && offsetof(gx_load, Fv) % sizeof(double) == 0,
                "the fields the lanes read are doubles in place");
+
+/* Where the lanes run: on x86-64-v4 (AVX-512), whose 32 vector registers hold
+   a lane vector each, unless GAUSSRX_NO_LANES is set (read once). Elsewhere
+   they would cost: compiled for AVX2, each vector split in two and spilled,
+   256 loads took 1.9 times as long; for the baseline 2.2 times; and the
+   lanes' sums formed load by load, to the same bits, 1.09–1.11. So there the
+   loads go by the kernels above, in their order, and the last bits of a
+   large system's answers differ from an AVX-512 machine's (by rounding: at
+   most 1.4e-13 of their vectors on 14 requests of 300–9,000 loads). */
+#define LANES_V4 __attribute__((target("arch=x86-64-v4"), flatten, noinline))
+static int lanes_vector(void)
+{
+    static atomic_int cached;   /* 0 unknown, 1 no, 2 yes */
+    int c = atomic_load_explicit(&cached, memory_order_relaxed);
+    if (!c) {
+        const char *off = getenv("GAUSSRX_NO_LANES");
+        int v4 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+                 __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
+        c = v4 && !(off && *off && strcmp(off, "0")) ? 2 : 1;
+        atomic_store_explicit(&cached, c, memory_order_relaxed);
+    }
+    return c == 2;
+}
 
 typedef struct lane_group {
     int m;                      /* lanes filled */
@@ -649,10 +673,9 @@ static inline void lcross(lane_v *o, const lane_v *a, const lane_v *b)
    and Bw, laid out already: not dual, nothing stuck): P_i into F->P, their
    shares of K, of the rigid sums and (b given) of t into ls->acc, their rows
    b_i and P_iβ_i. Lanes past g->m compute lane 0's load again and add
-   nothing. Out of line and cloned like the sweeps: inlined, it made the
-   chunk function large enough to slow the small systems' solves (the
-   Soyuz-like 1.13). */
-GX_SWEEP static void lanes_factor(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *b, int ft,
+   nothing. Out of line: inlined, it made the chunk function large enough to
+   slow the small systems' solves (the Soyuz-like 1.13). */
+LANES_V4 static void lanes_factor(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *b, int ft,
                                   int fr, const lane_group *g, lane_state *ls, factor_sums *fs)
 {
     int k = ft + fr, nt = 3 - ft, n = nt + 3 - fr;
@@ -784,6 +807,7 @@ GX_SWEEP static void lanes_factor(gx_factor *F, const struct gx_system *sys, con
     }
     if (++ls->steps == GX_PS_BLOCK) lanes_flush(ls, fs);
 }
+
 #endif
 
 /* One chunk's share of the factor pass (factor_part), and the first load
@@ -831,12 +855,12 @@ static GX_ALWAYS_INLINE int scalar_load(gx_factor *F, const struct gx_system *sy
 
 /* factor_chunk's loop where the chunk is large enough for lanes: the loads of
    each shape queued until GX_LANES are there, the others by the kernels
-   above. Out of line and cloned like the sweeps, so that factor_chunk's loop
+   above. Out of line, so that factor_chunk's loop
    for the small systems stays as it was (folded into one function, the
    Soyuz-like solve took 1.04 of its time even with the lanes compiled out).
    Returns the first failing load's free direction + 1 (its index in
    *bad_load), or 0. */
-GX_SWEEP static int factor_loads_lanes(gx_factor *F, const struct gx_system *sys, gx_layout *L, double *b, size_t c,
+LANES_V4 static int factor_loads_lanes(gx_factor *F, const struct gx_system *sys, gx_layout *L, double *b, size_t c,
                                        size_t i0, size_t i1, factor_sums *fs, size_t *next_row, size_t *held_out,
                                        size_t *bad_load)
 {
@@ -945,7 +969,7 @@ GX_SWEEP static void factor_chunk(void *ctx, size_t c, size_t i0, size_t i1)
     gx_ps_init(&fs.rs, 10);
     out->bad = 0;
 #ifdef GX_LANES
-    if (i1 - i0 >= GX_LANES_FROM) {
+    if (i1 - i0 >= GX_LANES_FROM && lanes_vector()) {
         size_t next, held, bad_load;
         int bad = factor_loads_lanes(F, sys, L, b, c, i0, i1, &fs, &next, &held, &bad_load);
         out->rows_end = next;

@@ -10,7 +10,13 @@
 # Requests: the shared fixtures, examples/, and the bench's ring of 300 and
 # 3,000 loads (several chunks; the second takes a refinement step), without
 # and with friction.
+#
+# The factor's lanes (lib/factor.c) run on AVX-512 alone and take the sums in
+# another order, so under valgrind they would not run and the bits would
+# differ by rounding: both runs here go without them (GAUSSRX_NO_LANES), and
+# compare the clones of the rest.
 set -uo pipefail
+export GAUSSRX_NO_LANES=1
 TOP=$(cd "$(dirname "$0")/.." && pwd)
 BUILD=${BUILD:-build}
 CLI=$TOP/$BUILD/gaussrx
@@ -71,5 +77,19 @@ for f in "${reqs[@]}"; do
     fail=$((fail + 1))
   fi
 done
+# The lanes themselves, where they run (AVX-512): the rings' answers with
+# them agree with the answers without to rounding (1e-12 of each vector's
+# norm; the same structure, iterations and states) and are not the same
+# bytes (so the lanes did run: they sum in another order).
+if grep -qw avx512f /proc/cpuinfo; then
+  for f in "${reqs[@]}"; do
+    case $(basename "$f") in ring-*) ;; *) continue ;; esac
+    name="lanes $(basename "$f")"
+    GAUSSRX_NO_LANES=1 "$CLI" solve "$f" > "$tmp/without" 2>&1
+    env -u GAUSSRX_NO_LANES "$CLI" solve "$f" > "$tmp/with" 2>&1
+    if why=$(python3 "$TOP/tests/lanes_agree.py" "$tmp/without" "$tmp/with" 2>&1); then pass=$((pass + 1))
+    else echo "FAIL $name: $why"; fail=$((fail + 1)); fi
+  done
+fi
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
