@@ -467,14 +467,14 @@ static GX_ALWAYS_INLINE void finish_load(gx_factor *F, const struct gx_system *s
    loads over GX_PS_BLOCK groups, and each lane's sum joins gx_psum's as a
    block (gx_ps_add_block). The loads' fields are read from their records
    eight doubles at a time and transposed into lanes (an element at a time,
-   the gathers cost what the lanes saved). A ball joint, dual rows and stuck
-   friction channels go by the kernels above, as do the loads of a shape too
-   few in a chunk to fill GX_LANE_MIN lanes, and chunks of fewer than
-   GX_LANES_FROM loads. Interleaved against the build before, from varied
-   paths: 64 loads 0.974 of the time, 256 0.921, 1,024 0.918, 2,048 0.914,
-   8,192 0.892, 16,384 0.940, 65,536 1.01 (from the memory); the Soyuz-like
-   solve, whose loads all go by the kernels above, 1.02 (1.00 with the lanes
-   compiled out, -DGX_NO_LANES: where the code lies). */
+   the gathers cost what the lanes saved). Ball joints (in lanes, 1.05 of
+   the time), dual rows and stuck friction channels go by the kernels above,
+   as do the loads of a shape too few in a chunk to fill GX_LANE_MIN lanes,
+   chunks of fewer than GX_LANES_FROM loads, and every load where the CPU has
+   no AVX-512 (lanes_vector). Interleaved against the build before, from
+   varied paths: 64 loads 0.974 of the time, 256 0.925, 1,024 0.907, 2,048
+   0.914, 8,192 0.898, 16,384 0.940, 65,536 1.01 (from the memory); the
+   Soyuz-like solve 1.004, its friction solve 1.000. */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(GX_NO_LANES)   /* __builtin_shuffle: GCC's */
 #define GX_LANES 8
 #define GX_LANE_MIN 4
@@ -853,11 +853,10 @@ static GX_ALWAYS_INLINE int scalar_load(gx_factor *F, const struct gx_system *sy
     return 0;
 }
 
-/* factor_chunk's loop where the chunk is large enough for lanes: the loads of
-   each shape queued until GX_LANES are there, the others by the kernels
-   above. Out of line, so that factor_chunk's loop
-   for the small systems stays as it was (folded into one function, the
-   Soyuz-like solve took 1.04 of its time even with the lanes compiled out).
+/* factor_chunk's loop where the lanes run: the loads of each shape queued
+   until GX_LANES are there, the others by the kernels above. Out of line, so
+   that factor_chunk's own loop stays as it was (folded into one function,
+   the Soyuz-like solve took 1.04 of its time with the lanes compiled out).
    Returns the first failing load's free direction + 1 (its index in
    *bad_load), or 0. */
 LANES_V4 static int factor_loads_lanes(gx_factor *F, const struct gx_system *sys, gx_layout *L, double *b, size_t c,
