@@ -128,9 +128,12 @@ hostile-tsan:
 	$(TSAN_MAKE) $(FUZZ_DIR)/tsan/gaussrxd
 	BUILD=$(FUZZ_DIR)/tsan python3 tests/hostile/run.py t_concurrency t_signals
 
+# (GAUSSRX_NO_LANES: valgrind hides AVX-512, so the daemon under it factors
+# without the lanes, and the suite compares its answers with the CLI's, run
+# natively: both go without them, to the same bits)
 leak-check: $(BUILD)/gaussrxd $(BUILD)/gaussrx
 	@rc=0; echo "== integration suite, gaussrxd under valgrind"; \
-	BUILD=$(BUILD) GAUSSRXD_WRAP="$(LEAK_VALGRIND)" bash tests/integration/run.sh || rc=1; \
+	GAUSSRX_NO_LANES=1 BUILD=$(BUILD) GAUSSRXD_WRAP="$(LEAK_VALGRIND)" bash tests/integration/run.sh || rc=1; \
 	echo "== t_input, gaussrxd under valgrind"; \
 	BUILD=$(BUILD) GAUSSRXD_WRAP="$(LEAK_VALGRIND)" HOSTILE_QUICK=1 python3 tests/hostile/run.py t_input || rc=1; \
 	$(MAKE) --no-print-directory fuzz-replay-san || rc=1; \

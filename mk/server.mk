@@ -45,11 +45,12 @@ $(EMBED_FILES):
 	@echo "mk/server.mk: $@ is missing; gaussrxd embeds it at build time" >&2; exit 1
 
 # BUILD is passed through so that `make sanitize` tests the build-san binaries.
-# GAUSSRXD_WRAP (e.g. "valgrind --error-exitcode=99") runs the daemon under a tool.
+# GAUSSRXD_WRAP (e.g. "valgrind --error-exitcode=99") runs the daemon under a tool
+# (under valgrind without the factor's lanes, as the CLI then: see leak-check).
 integration: $(BUILD)/gaussrxd $(BUILD)/gaussrx
 	BUILD=$(BUILD) bash tests/integration/run.sh
 
 .PHONY: integration-valgrind
 integration-valgrind: $(BUILD)/gaussrxd $(BUILD)/gaussrx
-	BUILD=$(BUILD) GAUSSRXD_WRAP="valgrind -q --leak-check=full --errors-for-leak-kinds=definite --error-exitcode=99" \
+	GAUSSRX_NO_LANES=1 BUILD=$(BUILD) GAUSSRXD_WRAP="valgrind -q --leak-check=full --errors-for-leak-kinds=definite --error-exitcode=99" \
 	  bash tests/integration/run.sh
