@@ -113,28 +113,36 @@ static inline void pole_inertia(const gx_load *ld, double *p)
 }
 
 /* P = 𝓜_p − Σ_j y_j z_jᵀ (z_j = y_j / d_j; the lower triangle), with the
-   rank known (the loops then unroll) */
+   rank known (the loops then unroll). A macro: the factor's lanes run the
+   same sums on vectors of loads (lanes_articulate). */
+#define DOWNDATE(M, Y, Z, k)                                                                       \
+    do {                                                                                           \
+        switch (k) {                                                                               \
+        case 1:                                                                                    \
+            for (int a_ = 0; a_ < 6; a_++)                                                         \
+                for (int b_ = 0; b_ <= a_; b_++) (M)[TRI(a_, b_)] -= (Y)[0][a_] * (Z)[0][b_];      \
+            break;                                                                                 \
+        case 2:                                                                                    \
+            for (int a_ = 0; a_ < 6; a_++)                                                         \
+                for (int b_ = 0; b_ <= a_; b_++)                                                   \
+                    (M)[TRI(a_, b_)] -= (Y)[0][a_] * (Z)[0][b_] + (Y)[1][a_] * (Z)[1][b_];         \
+            break;                                                                                 \
+        case 3:                                                                                    \
+            for (int a_ = 0; a_ < 6; a_++)                                                         \
+                for (int b_ = 0; b_ <= a_; b_++)                                                   \
+                    (M)[TRI(a_, b_)] -= (Y)[0][a_] * (Z)[0][b_] + (Y)[1][a_] * (Z)[1][b_] +        \
+                                        (Y)[2][a_] * (Z)[2][b_];                                   \
+            break;                                                                                 \
+        default:                                                                                   \
+            for (int j_ = 0; j_ < (k); j_++)                                                       \
+                for (int a_ = 0; a_ < 6; a_++)                                                     \
+                    for (int b_ = 0; b_ <= a_; b_++) (M)[TRI(a_, b_)] -= (Y)[j_][a_] * (Z)[j_][b_]; \
+        }                                                                                          \
+    } while (0)
+
 static inline void downdate(double *M, const double (*Y)[6], const double (*Z)[6], int k)
 {
-    switch (k) {
-    case 1:
-        for (int a = 0; a < 6; a++)
-            for (int b = 0; b <= a; b++) M[TRI(a, b)] -= Y[0][a] * Z[0][b];
-        break;
-    case 2:
-        for (int a = 0; a < 6; a++)
-            for (int b = 0; b <= a; b++) M[TRI(a, b)] -= Y[0][a] * Z[0][b] + Y[1][a] * Z[1][b];
-        break;
-    case 3:
-        for (int a = 0; a < 6; a++)
-            for (int b = 0; b <= a; b++)
-                M[TRI(a, b)] -= Y[0][a] * Z[0][b] + Y[1][a] * Z[1][b] + Y[2][a] * Z[2][b];
-        break;
-    default:
-        for (int j = 0; j < k; j++)
-            for (int a = 0; a < 6; a++)
-                for (int b = 0; b <= a; b++) M[TRI(a, b)] -= Y[j][a] * Z[j][b];
-    }
+    DOWNDATE(M, Y, Z, k);
 }
 
 /* All three rotations free (a ball joint): F = [0 E], so with 𝓜_p = [[mE, B], [Bᵀ, C]]
@@ -611,28 +619,7 @@ static GX_ALWAYS_INLINE void lanes_articulate(int ft, int fr, const lane_v (*d)[
             Z[j][c] = s * dinv[j];
         }
     }
-    /* downdate's sums, grouped as it groups them */
-    switch (k) {
-    case 0:
-        break;
-    case 1:
-        for (int a = 0; a < 6; a++)
-            for (int b = 0; b <= a; b++) M[TRI(a, b)] -= Y[0][a] * Z[0][b];
-        break;
-    case 2:
-        for (int a = 0; a < 6; a++)
-            for (int b = 0; b <= a; b++) M[TRI(a, b)] -= Y[0][a] * Z[0][b] + Y[1][a] * Z[1][b];
-        break;
-    case 3:
-        for (int a = 0; a < 6; a++)
-            for (int b = 0; b <= a; b++)
-                M[TRI(a, b)] -= Y[0][a] * Z[0][b] + Y[1][a] * Z[1][b] + Y[2][a] * Z[2][b];
-        break;
-    default:
-        for (int j = 0; j < k; j++)
-            for (int a = 0; a < 6; a++)
-                for (int b = 0; b <= a; b++) M[TRI(a, b)] -= Y[j][a] * Z[j][b];
-    }
+    DOWNDATE(M, Y, Z, k);   /* downdate's sums, grouped as it groups them (k = 0: none) */
 }
 
 /* eight rows of eight doubles into their eight columns: out[j][l] = r[l][j] */

@@ -78,9 +78,10 @@ for f in "${reqs[@]}"; do
   fi
 done
 # The lanes themselves, where they run (AVX-512): the rings' answers with
-# them agree with the answers without to rounding (1e-12 of each vector's
-# norm; the same structure, iterations and states) and are not the same
-# bytes (so the lanes did run: they sum in another order).
+# them agree with the answers without to rounding (tests/lanes_agree.py: the
+# solvers' agreement of the contract, 1e-12 of each vector's norm or 1e-16
+# times the condition estimate; the same structure, iterations and states)
+# and are not the same bytes (so the lanes did run: they sum in another order).
 if grep -qw avx512f /proc/cpuinfo; then
   for f in "${reqs[@]}"; do
     case $(basename "$f") in ring-*) ;; *) continue ;; esac
