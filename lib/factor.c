@@ -1181,13 +1181,16 @@ typedef struct back_job {
    constraint min ΔZ as gx_min_delta_z has it (the history's, at no sweep of
    its own), and with p0 (q̈ given) a refinement step's first sweep on the
    rows' residual at the carrier's acceleration p0, into pgs and the part's
-   ts (gx_structured_back). Inlined into one function per use, whose
-   constant arguments prune it. */
+   ts (gx_structured_back). Without keep, the loads' R, M and q̈ are formed
+   but not stored: the step that follows a p0 sweep stores its own over
+   them, and from GX_SPEC_MIN loads, past the caches, the stores cost their
+   lines' reads too. Inlined into one function per use, whose constant
+   arguments prune it. */
 static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx_layout *L,
                                         const double *Pf, const double *Qf, const double *base, const double *N,
                                         const double *ph, const double *u, int add, double *x, double *q,
-                                        double *xs, int dz, const probe_col *pc, const double *p0, double *pgs,
-                                        size_t i0, size_t i1, back_part *out)
+                                        double *xs, int keep, int dz, const probe_col *pc, const double *p0,
+                                        double *pgs, size_t i0, size_t i1, back_part *out)
 {
     double d2 = 0, x2 = 0, p1 = 0;
     double z0f[6] = {0, 0, 0, 0, 0, 0}, z = 0;
@@ -1220,15 +1223,17 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
             }
             if (pc) p1 = probe_load(F, sys, L, pc, i, n, p1);
         }
-        gx_wrench(sys, L, i, x, W, xs + 6 * i);
+        double xs_dead[6], q_dead[6];
+        gx_wrench(sys, L, i, x, W, keep ? xs + 6 * i : xs_dead);
         if (dz) z += gx_load_delta_z(ld, W, z0f);
         if (!q) continue;
         if (Pf) { v3_add(W, W, Pf + 3 * i); v3_add(W + 3, W + 3, Qf + 3 * i); }
-        gx_push(ld, W, q + 6 * (i + 1), fs.cur);
+        double *qi = keep ? q + 6 * (i + 1) : q_dead;
+        gx_push(ld, W, qi, fs.cur);
         gx_ps_next(&fs);
         if (p0 && n) {
             double v[6];
-            gx_rows_rate(sys, L, i, n, p0, q + 6 * (i + 1), v);
+            gx_rows_rate(sys, L, i, n, p0, qi, v);
             for (int k = 0; k < n; k++) v[k] = -v[k];
             forward_load(F, sys, L, i, n, v, pgs + 6 * i, ts.cur);
             gx_ps_next(&ts);
@@ -1251,45 +1256,45 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
 GX_SWEEP static void back_spec_probe(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, j->dz, j->pc,
-               j->p0, j->pgs, i0, i1, BACK_PART(j, c));
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 0, j->dz,
+               j->pc, j->p0, j->pgs, i0, i1, BACK_PART(j, c));
 }
 GX_SWEEP static void back_spec(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, j->dz, NULL,
-               j->p0, j->pgs, i0, i1, BACK_PART(j, c));
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 0, j->dz,
+               NULL, j->p0, j->pgs, i0, i1, BACK_PART(j, c));
 }
 GX_SWEEP static void back_probe(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, j->dz, j->pc,
-               NULL, NULL, i0, i1, BACK_PART(j, c));
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 1, j->dz,
+               j->pc, NULL, NULL, i0, i1, BACK_PART(j, c));
 }
 GX_SWEEP static void back_plain(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, j->dz, NULL, NULL,
-               NULL, i0, i1, BACK_PART(j, c));
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 1, j->dz, NULL,
+               NULL, NULL, i0, i1, BACK_PART(j, c));
 }
 GX_SWEEP static void back_friction(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, j->N, j->ph, j->u, 0, j->x, j->q, j->xs, j->dz, NULL,
-               NULL, NULL, i0, i1, BACK_PART(j, c));
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, j->N, j->ph, j->u, 0, j->x, j->q, j->xs, 1, j->dz,
+               NULL, NULL, NULL, i0, i1, BACK_PART(j, c));
 }
 /* a friction iteration's: no q̈ */
 GX_SWEEP static void back_iterate(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, NULL, NULL, j->base, j->N, j->ph, j->u, 0, j->x, NULL, j->xs, j->dz, NULL, NULL,
-               NULL, i0, i1, BACK_PART(j, c));
+    back_sweep(j->F, j->sys, j->L, NULL, NULL, j->base, j->N, j->ph, j->u, 0, j->x, NULL, j->xs, 1, j->dz, NULL,
+               NULL, NULL, i0, i1, BACK_PART(j, c));
 }
 GX_SWEEP static void back_add(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 1, j->x, j->q, j->xs, 0, NULL, NULL, NULL,
-               i0, i1, BACK_PART(j, c));
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 1, j->x, j->q, j->xs, 1, 0, NULL, NULL,
+               NULL, i0, i1, BACK_PART(j, c));
 }
 
 /* Sums over the chunks of a back sweep run by fn, in their order; the
@@ -1339,6 +1344,7 @@ void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layo
 {
     probe_col pc;
     int have_pc = probe && probe_setup(F, sys, L, &pc);
+    spec = spec && L->n_rows > 0;   /* gx_refine takes the step (back_add) only on rows */
     if (have_pc) F->have_probe = 1;
     double p0[6];
     for (int k = 0; k < 6; k++) p0[k] = sys->a0[k] + F->u0[k];
