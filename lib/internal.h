@@ -121,6 +121,19 @@ static inline void gx_prefetch_load(const struct gx_system *sys, size_t i, size_
    +3 %: in the caches) or a step is rare. */
 #define GX_SPEC_MIN 65536
 
+/* Below this many loads, where a solution without friction goes straight to
+   the report, gx_refine leaves its residual to the report pass, which reads
+   the same rows, and gx_refine_resume takes a step afterwards if the
+   residual asks for one (the report then runs again). The bench's systems
+   take no step there (they do from 16,384 loads) and save the residual's
+   sweep: interleaved, 256 loads 0.982–0.993, 1,024 0.994–0.997, 2,048
+   0.981–0.985 (paired medians of two runs; 262,144 even). A system
+   that does refine pays one more report pass (1,024 loads under a light
+   carrier: 1.18), so a solution whose last such solve took a step sums its
+   next residual first, as above. Either way the answer is the same to the
+   bit: the sums are the same, in the same order. */
+#define GX_DEFER_MAX 4096
+
 /* What F->pg, F->tspec hold: nothing; the first sweep on the residual in
    w->r (gx_structured_residual); or on the residual of the solution that
    gx_structured_back formed, with the carrier at its predicted acceleration
@@ -230,6 +243,9 @@ struct gx_work {
     int have_zero;              /* x, q̈ are the current layout's solution without friction */
     int checked;                /* gx_refine has seen the current x */
     int res_pending;            /* res is not yet that of x: the report pass sums it (gx_refine) */
+    int report_next;            /* the report pass follows gx_refine (no friction to iterate) */
+    int refine_open;            /* gx_refine left its test to the report's residual (GX_DEFER_MAX) */
+    int step_seen;              /* the last such test took a step: the next is not left (GX_DEFER_MAX) */
     int q_stale;                /* a structured friction iteration left q̈ behind x (gx_refine mends it) */
     int dz_valid;               /* dz is min ΔZ at the current x (that iteration's sweep found it) */
     double dz;
@@ -359,6 +375,7 @@ int gx_solve_config(const struct gx_system *sys, struct gx_work *w, const unsign
                     gx_config_result *cr, gx_error *err);
 int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w, int check);
 void gx_refine(const struct gx_system *sys, struct gx_work *w);
+int gx_refine_resume(const struct gx_system *sys, struct gx_work *w);
 void gx_friction_forces(const struct gx_system *sys, struct gx_work *w, const double *N);
 double gx_min_delta_z(const struct gx_system *sys, const struct gx_work *w, double *by_body);
 double gx_carrier_delta_z(const struct gx_system *sys, const double *f0);

@@ -409,6 +409,9 @@ static int separation(const struct gx_system *sys, gx_solution *s, gx_error *err
     double acc;
     sp->n_joints_after = report_pass(sys, w, sp->joints_after, &sp->accelerations_after, NULL,
                                      &sp->min_delta_z_after, &acc);
+    if (gx_refine_resume(sys, w))
+        sp->n_joints_after = report_pass(sys, w, sp->joints_after, &sp->accelerations_after, NULL,
+                                         &sp->min_delta_z_after, &acc);
     fill_friction(sys, w, &cr, &sp->friction_after);
     sp->energy_after = gx_energy_s(sys, w->q);
     double ds = 0;
@@ -456,6 +459,7 @@ gx_code gx_solve(const gx_system *sys, gx_solution *s, gx_error *err)
     size_t rows = sys->base_rows;
     w->solver = pick_solver(sys);
     w->refinement_steps = 0;
+    w->refine_open = 0;
     if (w->solver == GX_SOLVER_DENSE && 6 * sys->n > DENSE_MAX_ROWS && rows > DENSE_MAX_ROWS / 2) {
         gx_fail(err, GX_TOO_LARGE, "/options/solver",
                 "the dense solver is limited to %d constraint rows (this system has %zu or more): use \"structured\"",
@@ -473,6 +477,8 @@ gx_code gx_solve(const gx_system *sys, gx_solution *s, gx_error *err)
     if (gx_solve_config(sys, w, w->held, &cr, err)) return err->code;
     double acc;
     s->n_joints = report_pass(sys, w, s->joints, &s->accelerations, s->delta_z_by_body, &s->min_delta_z, &acc);
+    if (gx_refine_resume(sys, w))
+        s->n_joints = report_pass(sys, w, s->joints, &s->accelerations, s->delta_z_by_body, &s->min_delta_z, &acc);
     fill_diagnostics(sys, w, &s->diagnostics);
     fill_friction(sys, w, &cr, &s->friction);
     config_warnings(s, &cr, w->cond, s->diagnostics.backward_error, "");

@@ -182,25 +182,22 @@ static void residual(const struct gx_system *sys, struct gx_work *w)
     w->res_pending = 0;
 }
 
-/* The residual b − Ax = −(J q̈ + c) of the current solution, for the
-   diagnostics, and iterative refinement while it says rounding cost digits. */
-void gx_refine(const struct gx_system *sys, struct gx_work *w)
+/* Whether a residual rr asks for a refinement step after one of prev. */
+static int step_wanted(const gx_resid *res, double prev)
 {
-    if (w->checked) return;
-    w->checked = 1;
+    double rn = res->rr;
+    if (rn <= 1e-28 * res->bb) return 0;
+    return rn < prev * 1e-2 && rn != 0;
+}
+
+/* Refinement from the residual in w (blind: from the step the back pass
+   began, GX_SPEC_BACK, before any residual). */
+static void refine_steps(const struct gx_system *sys, struct gx_work *w, int blind)
+{
     gx_layout *L = &w->lay;
     gx_factor *F = &w->fac;
     size_t n = L->n_rows;
     const double *Pf = friction_P(w), *Qf = Pf ? w->Qf : NULL;
-    if (w->q_stale) gx_apply(sys, L, w->x, Pf, Qf, w->q, w->xs);
-    w->q_stale = 0;
-    ensure_b(sys, w);
-    /* where the back pass ran a step's first sweep (GX_SPEC_BACK), the step is
-       taken without the residual before it: from GX_SPEC_MIN loads a step is
-       the rule, and summing the residual first would cost the sweep saved */
-    int blind = F->spec == GX_SPEC_BACK && n > 0;
-    if (!blind) residual(sys, w);
-    if (n == 0) return;
     /* The residual is looked at whatever the condition estimate: the structured
        (Woodbury) route is not backward stable, and at estimates of only 1e3–1e5
        its residual can be 1e3 times rounding. Refine while the residual exceeds
@@ -219,10 +216,8 @@ void gx_refine(const struct gx_system *sys, struct gx_work *w)
     double prev = INFINITY;
     for (int step = 0; step < 3; step++) {
         if (!blind || step > 0) {
-            double rn = w->res.rr;
-            if (rn <= 1e-28 * w->res.bb) break;
-            if (!(rn < prev * 1e-2) || rn == 0) break;
-            prev = rn;
+            if (!step_wanted(&w->res, prev)) break;
+            prev = w->res.rr;
         }
         double dd = 0, xx = 0;
         if (F->kind == GX_SOLVER_STRUCTURED) {
@@ -244,6 +239,51 @@ void gx_refine(const struct gx_system *sys, struct gx_work *w)
         }
         residual(sys, w);
     }
+}
+
+/* The residual b − Ax = −(J q̈ + c) of the current solution, for the
+   diagnostics, and iterative refinement while it says rounding cost digits. */
+void gx_refine(const struct gx_system *sys, struct gx_work *w)
+{
+    if (w->checked) return;
+    w->checked = 1;
+    gx_layout *L = &w->lay;
+    gx_factor *F = &w->fac;
+    size_t n = L->n_rows;
+    const double *Pf = friction_P(w), *Qf = Pf ? w->Qf : NULL;
+    if (w->q_stale) gx_apply(sys, L, w->x, Pf, Qf, w->q, w->xs);
+    w->q_stale = 0;
+    ensure_b(sys, w);
+    /* where the back pass ran a step's first sweep (GX_SPEC_BACK), the step is
+       taken without the residual before it: from GX_SPEC_MIN loads a step is
+       the rule, and summing the residual first would cost the sweep saved */
+    int blind = F->spec == GX_SPEC_BACK && n > 0;
+    w->refine_open = 0;
+    int defer = !blind && n > 0 && w->report_next && sys->n < GX_DEFER_MAX;
+    if (defer && !w->step_seen) {
+        w->res_pending = w->refine_open = 1;
+        return;
+    }
+    if (!blind) residual(sys, w);
+    if (n == 0) return;
+    int steps = w->refinement_steps;
+    refine_steps(sys, w, blind);
+    if (defer) w->step_seen = w->refinement_steps > steps;
+}
+
+/* After a report pass that summed the residual gx_refine left to it: the
+   steps that residual asks for (none, as a rule), from the residual again
+   with its rows (the report keeps only the sums). Returns 1 when x moved
+   and the report is to run again. */
+int gx_refine_resume(const struct gx_system *sys, struct gx_work *w)
+{
+    if (!w->refine_open) return 0;
+    w->refine_open = 0;
+    w->step_seen = step_wanted(&w->res, INFINITY);
+    if (!w->step_seen) return 0;
+    residual(sys, w);
+    refine_steps(sys, w, 0);
+    return 1;
 }
 
 double gx_carrier_delta_z(const struct gx_system *sys, const double *f0)
@@ -444,9 +484,11 @@ int gx_solve_config(const struct gx_system *sys, struct gx_work *w, const unsign
     gx_layout_marks(&w->lay, sys, w->held, NULL, NULL);
     if (factor_layout(sys, w, err)) return -1;
     gx_friction_zero(sys, w);
-    gx_solve_at_friction(sys, w, 1);
     int any_friction = 0;
     for (size_t i = 0; sys->any_friction && i < sys->n; i++) any_friction |= held[i] && sys->loads[i].has_friction;
+    w->report_next = !any_friction;
+    gx_solve_at_friction(sys, w, 1);
+    w->report_next = 0;
     int any_stuck = 0;
     if (any_friction) channels_init(sys, w, &any_stuck);
     else memset(w->kind_v, 0, sys->n), memset(w->kind_w, 0, sys->n);

@@ -21,7 +21,13 @@
      to the bit. There the back pass runs it on the first solution's residual
      before the carrier's acceleration is summed (GX_SPEC_BACK), and the step
      corrects for that: it must leave a residual as small as the step from the
-     residual summed apart. */
+     residual summed apart.
+   - Below GX_DEFER_MAX loads, without friction, gx_refine leaves even the
+     first residual to the report pass, and a step it asks for is taken after
+     the report, which then runs again; a solution whose last solve took a
+     step sums the next residual first. The response must be the same to the
+     bit by either route: on a fresh solution, on one that just took a step or
+     just took none, and on one pushed onto the other route. */
 #include "testlib.h"
 #include "internal.h"
 
@@ -300,6 +306,63 @@ static void test_the_step_from_the_back_pass_gains_as_much(void **state)
         }
 }
 
+/* The whole response, as the daemon would send it. */
+static char *encoded(const gx_system *sys, const gx_solution *sol)
+{
+    gx_buf b = {NULL, 0, 0};
+    assert_int_equal(gx_encode_solution(sys, sol, -1, 0, &b), 0);
+    return b.data;
+}
+
+static void same_response(const char *a, const char *b, size_t n_loads, const char *what)
+{
+    if (strcmp(a, b) != 0) fail_msg("L = %zu: the response %s differs", n_loads, what);
+}
+
+static void test_the_residual_left_to_the_report_changes_no_bit(void **state)
+{
+    (void)state;
+    static const size_t sizes[] = {6, 40, 1024, 2048};
+    int stepped = 0, plain = 0;
+    for (size_t k = 0; k < sizeof sizes / sizeof *sizes; k++)
+        for (int light = 0; light < 2; light++) {
+            assert_true(sizes[k] < GX_DEFER_MAX);
+            gx_system_def def;
+            tl_random_system(7900 + 2 * k + (size_t)light, sizes[k], NULL, &def);
+            def.options.solver = k == 1 ? GX_SOLVER_DENSE : GX_SOLVER_STRUCTURED;
+            tl_scale_carrier(&def, light ? 1e-3 : 1e4);   /* a heavy carrier: no step, as a rule */
+            const char *names[2] = {def.loads[1].body.name, def.loads[4].body.name};
+            if (k == 2) def.options.release = names, def.options.n_release = 2;
+            gx_system *sys = tl_system_new_ok(&def);
+            gx_solution *sol = gx_solution_new(), *other = gx_solution_new();
+            tl_solve_ok(sys, sol);
+            struct gx_work *w = sol->work_;
+            int steps = sol->diagnostics.refinement_steps, seen = w->step_seen;
+            assert_false(w->refine_open);
+            assert_int_equal(seen, k == 2 ? w->refinement_steps > 0 : steps > 0);
+            char *first = encoded(sys, sol);
+            tl_solve_ok(sys, sol);   /* by the other route if that one took a step */
+            char *again = encoded(sys, sol);
+            same_response(first, again, sizes[k], "solved again on the same solution");
+            other->work_->step_seen = !seen;
+            tl_solve_ok(sys, other);
+            char *pushed = encoded(sys, other);
+            same_response(first, pushed, sizes[k], "by the other route");
+            print_message("[ DEFER    ] L = %zu%s, %s%s: %d step(s), the same response by both routes\n", sizes[k],
+                          light ? " (light carrier)" : " (heavy carrier)", k == 1 ? "dense" : "structured",
+                          k == 2 ? ", two released" : "", steps);
+            stepped += steps > 0;
+            plain += steps == 0;
+            free(first), free(again), free(pushed);
+            gx_solution_free(sol);
+            gx_solution_free(other);
+            gx_system_free(sys);
+            tl_system_def_free(&def);
+        }
+    /* both routes' both cases: the resume that steps and the one that does not */
+    assert_true(stepped >= 1 && plain >= 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -307,6 +370,7 @@ int main(void)
         cmocka_unit_test(test_the_back_pass_finds_the_condition_column),
         cmocka_unit_test(test_the_residual_folded_into_other_sweeps_is_the_same),
         cmocka_unit_test(test_the_step_from_the_back_pass_gains_as_much),
+        cmocka_unit_test(test_the_residual_left_to_the_report_changes_no_bit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
