@@ -14,7 +14,16 @@ endif
 OPT     ?= -O3 -g $(TUNE)
 CFLAGS  ?=
 BUILD   ?= build
-ALL_CFLAGS = $(STD) $(WARN) $(OPT) -fPIC -Iinclude -Ilib $(CFLAGS) $(EXTRA_CFLAGS)
+ALL_CFLAGS = $(STD) $(WARN) $(OPT) -fPIC -Iinclude -Ilib $(FILE_CFLAGS) $(CFLAGS) $(EXTRA_CFLAGS)
+# The factor pass closes a pairwise sum's block (lib/pole.h: 6 to 21 doubles
+# copied, then cleared) 24 times every 128 loads, and GCC makes those loops
+# calls of memmove and memset, whose start-up costs more than the copy; kept
+# loops, 256 loads take 0.977 of the time, 1,024 0.983 (friction too), 4,096
+# 0.98-0.995, 262,144 and the Soyuz-like solves even (README, Performance).
+# The bits are the same.
+# Explicit memcpy and memset stay calls. Where the compiler has the flag.
+NODIST  := $(shell $(CC) -Werror -fno-tree-loop-distribute-patterns -c -x c /dev/null -o /dev/null 2>/dev/null && echo -fno-tree-loop-distribute-patterns)
+$(BUILD)/lib/factor.o: FILE_CFLAGS := $(NODIST)
 LDLIBS  := -llapacke -llapack -lblas -ljansson -lm -lpthread
 SERVER_LDLIBS := -lmicrohttpd
 

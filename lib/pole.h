@@ -10,6 +10,8 @@
 #include "internal.h"
 #include "vec3.h"
 
+#include <string.h>
+
 /* Sums over the loads, pairwise: the loads' terms go into cur, and every
    GX_PS_BLOCK loads the block joins a binary counter of partial sums, so that
    rounding grows with log L rather than L (the carrier's right-hand side, K
@@ -24,8 +26,9 @@ typedef struct gx_psum {
     double lvl[GX_PS_LEVELS][36];
 } gx_psum;
 
-/* (loops, not memset and memcpy: n is 6 or 36, where the string
-   instructions' start-up costs more than the copy) */
+/* (loops, not memset and memcpy: n is 6 to 21, where the string
+   instructions' start-up costs more than the copy; GCC makes calls of them
+   all the same but in the factor pass, Makefile NODIST) */
 static inline void gx_ps_init(gx_psum *p, int n)
 {
     p->n = n;
@@ -62,9 +65,11 @@ static inline void gx_ps_add_block(gx_psum *p, const double *blk)
     gx_ps_next(p);
 }
 
+/* (memcpy: in the factor pass, where GCC keeps loops loops (Makefile,
+   NODIST), a loop over n here took a Soyuz-like solve 1.02 of the time) */
 static inline void gx_ps_total(const gx_psum *p, double *out)
 {
-    for (int j = 0; j < p->n; j++) out[j] = p->cur[j];
+    memcpy(out, p->cur, (size_t)p->n * sizeof *out);
     for (int k = 0; (p->blocks >> k) != 0; k++)
         if ((p->blocks >> k) & 1)
             for (int j = 0; j < p->n; j++) out[j] += p->lvl[k][j];
