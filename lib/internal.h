@@ -126,8 +126,9 @@ static inline void gx_prefetch_load(const struct gx_system *sys, size_t i, size_
    the same rows, and gx_refine_resume takes a step afterwards if the
    residual asks for one (the report then runs again). The bench's systems
    take no step there (they do from 16,384 loads) and save the residual's
-   sweep: interleaved, 256 loads 0.982–0.993, 1,024 0.994–0.997, 2,048
-   0.981–0.985 (paired medians of two runs; 262,144 even). A system
+   sweep: interleaved, 256 loads 0.982–0.993, 1,024 0.983–0.997, 2,048
+   0.981–0.986 (paired medians of three runs; 4,096 and 8,192 even with the
+   bound raised to 16,384, 262,144 even). A system
    that does refine pays one more report pass (1,024 loads under a light
    carrier: 1.18), so a solution whose last such solve took a step sums its
    next residual first, as above. Either way the answer is the same to the
