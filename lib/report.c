@@ -259,8 +259,8 @@ GX_SWEEP static void report_chunk(void *ctx, size_t c, size_t i0, size_t i1)
 
 /* One sweep over the loads for the report (by_body may be NULL); *acc gets
    the sum of every number written. Returns the joints written. */
-static size_t report_pass(const struct gx_system *sys, struct gx_work *w, gx_joint_result *out,
-                          gx_motion *m, double *by_body, double *dz, double *acc)
+static size_t report_sweep(const struct gx_system *sys, struct gx_work *w, gx_joint_result *out,
+                           gx_motion *m, double *by_body, double *dz, double *acc)
 {
     const double *q = w->q;
     v3_set(m->carrier.linear, q);
@@ -286,6 +286,16 @@ static size_t report_pass(const struct gx_system *sys, struct gx_work *w, gx_joi
     }
     *acc = sum + q[0] + q[1] + q[2] + q[3] + q[4] + q[5];
     return ((const report_part *)gx_part(w->lay.par, nc - 1))->j_end;
+}
+
+/* The report, swept again where the residual it summed for gx_refine asked
+   for a refinement step (gx_refine_resume, GX_DEFER_MAX). */
+static size_t report_pass(const struct gx_system *sys, struct gx_work *w, gx_joint_result *out,
+                          gx_motion *m, double *by_body, double *dz, double *acc)
+{
+    size_t n = report_sweep(sys, w, out, m, by_body, dz, acc);
+    if (gx_refine_resume(sys, w)) n = report_sweep(sys, w, out, m, by_body, dz, acc);
+    return n;
 }
 
 /* S = Σ ½(m V̇² + ω̇ᵀIω̇) + ω̇·(ω × Iω): the energy of accelerations (1.3). */
@@ -409,9 +419,6 @@ static int separation(const struct gx_system *sys, gx_solution *s, gx_error *err
     double acc;
     sp->n_joints_after = report_pass(sys, w, sp->joints_after, &sp->accelerations_after, NULL,
                                      &sp->min_delta_z_after, &acc);
-    if (gx_refine_resume(sys, w))
-        sp->n_joints_after = report_pass(sys, w, sp->joints_after, &sp->accelerations_after, NULL,
-                                         &sp->min_delta_z_after, &acc);
     fill_friction(sys, w, &cr, &sp->friction_after);
     sp->energy_after = gx_energy_s(sys, w->q);
     double ds = 0;
@@ -459,7 +466,6 @@ gx_code gx_solve(const gx_system *sys, gx_solution *s, gx_error *err)
     size_t rows = sys->base_rows;
     w->solver = pick_solver(sys);
     w->refinement_steps = 0;
-    w->refine_open = 0;
     if (w->solver == GX_SOLVER_DENSE && 6 * sys->n > DENSE_MAX_ROWS && rows > DENSE_MAX_ROWS / 2) {
         gx_fail(err, GX_TOO_LARGE, "/options/solver",
                 "the dense solver is limited to %d constraint rows (this system has %zu or more): use \"structured\"",
@@ -477,8 +483,6 @@ gx_code gx_solve(const gx_system *sys, gx_solution *s, gx_error *err)
     if (gx_solve_config(sys, w, w->held, &cr, err)) return err->code;
     double acc;
     s->n_joints = report_pass(sys, w, s->joints, &s->accelerations, s->delta_z_by_body, &s->min_delta_z, &acc);
-    if (gx_refine_resume(sys, w))
-        s->n_joints = report_pass(sys, w, s->joints, &s->accelerations, s->delta_z_by_body, &s->min_delta_z, &acc);
     fill_diagnostics(sys, w, &s->diagnostics);
     fill_friction(sys, w, &cr, &s->friction);
     config_warnings(s, &cr, w->cond, s->diagnostics.backward_error, "");
