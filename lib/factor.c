@@ -1171,6 +1171,7 @@ typedef struct back_job {
     const probe_col *pc;
     const double *p0;
     double *pgs;
+    double *zb;                 /* with dz: min ΔZ body by body (the carrier's first), or NULL */
 } back_job;
 
 /* Loads [i0, i1): x_i = Ẽ_i (base_i + P_i Ψ_i u − N_i p̂_i) (add: x_i += that,
@@ -1178,10 +1179,11 @@ typedef struct back_job {
    and what follows from x in the same sweep: every joint's R, M (xs), the
    accelerations q̈ unless q is NULL (a friction iteration needs only the
    joints; the carrier's waits for back_run), and with dz the least
-   constraint min ΔZ as gx_min_delta_z has it (the history's, at no sweep of
-   its own), and with p0 (q̈ given) a refinement step's first sweep on the
-   rows' residual at the carrier's acceleration p0, into pgs and the part's
-   ts (gx_structured_back). Without keep, the loads' R, M and q̈ are formed
+   constraint min ΔZ as gx_min_delta_z has it (the history's, and the
+   report's, at no sweep of its own; each body's into zb too), and with p0
+   (q̈ given) a refinement step's first sweep on the rows' residual at the
+   carrier's acceleration p0, into pgs and the part's ts
+   (gx_structured_back). Without keep, the loads' R, M and q̈ are formed
    but not stored: the step that follows a p0 sweep stores its own over
    them, and from GX_SPEC_MIN loads, past the caches, the stores cost their
    lines' reads too. Inlined into one function per use, whose constant
@@ -1189,8 +1191,8 @@ typedef struct back_job {
 static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_system *sys, const gx_layout *L,
                                         const double *Pf, const double *Qf, const double *base, const double *N,
                                         const double *ph, const double *u, int add, double *x, double *q,
-                                        double *xs, int keep, int dz, const probe_col *pc, const double *p0,
-                                        double *pgs, size_t i0, size_t i1, back_part *out)
+                                        double *xs, int keep, int dz, double *zb, const probe_col *pc,
+                                        const double *p0, double *pgs, size_t i0, size_t i1, back_part *out)
 {
     double d2 = 0, x2 = 0, p1 = 0;
     double z0f[6] = {0, 0, 0, 0, 0, 0}, z = 0;
@@ -1225,13 +1227,22 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
         }
         double xs_dead[6], q_dead[6];
         gx_wrench(sys, L, i, x, W, keep ? xs + 6 * i : xs_dead);
-        if (dz) z += gx_load_delta_z(ld, W, z0f);
-        if (!q) continue;
-        if (Pf) { v3_add(W, W, Pf + 3 * i); v3_add(W + 3, W + 3, Qf + 3 * i); }
-        double *qi = keep ? q + 6 * (i + 1) : q_dead;
-        gx_push(ld, W, qi, fs.cur);
-        gx_ps_next(&fs);
-        if (p0 && n) {
+        /* min ΔZ from the wrench that moves the load (gx_push_dz shares its
+           arithmetic), unless friction adds to it */
+        double zi = 0.0, *qi = NULL;
+        if (dz && (!q || Pf)) zi = gx_load_delta_z(ld, W, z0f);
+        if (q) {
+            if (Pf) { v3_add(W, W, Pf + 3 * i); v3_add(W + 3, W + 3, Qf + 3 * i); }
+            qi = keep ? q + 6 * (i + 1) : q_dead;
+            if (dz && !Pf) zi = gx_push_dz(ld, W, qi, fs.cur, z0f);
+            else gx_push(ld, W, qi, fs.cur);
+            gx_ps_next(&fs);
+        }
+        if (dz) {
+            z += zi;
+            if (zb) zb[i + 1] = zi;
+        }
+        if (qi && p0 && n) {
             double v[6];
             gx_rows_rate(sys, L, i, n, p0, qi, v);
             for (int k = 0; k < n; k++) v[k] = -v[k];
@@ -1256,45 +1267,52 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
 GX_SWEEP static void back_spec_probe(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 0, j->dz,
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 0, j->dz, j->zb,
                j->pc, j->p0, j->pgs, i0, i1, BACK_PART(j, c));
 }
 GX_SWEEP static void back_spec(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 0, j->dz,
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 0, j->dz, j->zb,
                NULL, j->p0, j->pgs, i0, i1, BACK_PART(j, c));
 }
 GX_SWEEP static void back_probe(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 1, j->dz,
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 1, j->dz, j->zb,
                j->pc, NULL, NULL, i0, i1, BACK_PART(j, c));
 }
 GX_SWEEP static void back_plain(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 1, j->dz, NULL,
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 1, 0, NULL, NULL,
+               NULL, NULL, i0, i1, BACK_PART(j, c));
+}
+/* back_plain with min ΔZ (body by body too, with zb) */
+GX_SWEEP static void back_dz(void *ctx, size_t c, size_t i0, size_t i1)
+{
+    const back_job *j = ctx;
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 1, 1, j->zb, NULL,
                NULL, NULL, i0, i1, BACK_PART(j, c));
 }
 GX_SWEEP static void back_friction(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, j->N, j->ph, j->u, 0, j->x, j->q, j->xs, 1, j->dz,
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, j->N, j->ph, j->u, 0, j->x, j->q, j->xs, 1, j->dz, j->zb,
                NULL, NULL, NULL, i0, i1, BACK_PART(j, c));
 }
 /* a friction iteration's: no q̈ */
 GX_SWEEP static void back_iterate(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, NULL, NULL, j->base, j->N, j->ph, j->u, 0, j->x, NULL, j->xs, 1, j->dz, NULL,
-               NULL, NULL, i0, i1, BACK_PART(j, c));
+    back_sweep(j->F, j->sys, j->L, NULL, NULL, j->base, j->N, j->ph, j->u, 0, j->x, NULL, j->xs, 1, j->dz, j->zb,
+               NULL, NULL, NULL, i0, i1, BACK_PART(j, c));
 }
 GX_SWEEP static void back_add(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
     back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 1, j->x, j->q, j->xs, 1, 0, NULL, NULL,
-               NULL, i0, i1, BACK_PART(j, c));
+               NULL, NULL, i0, i1, BACK_PART(j, c));
 }
 
 /* Sums over the chunks of a back sweep run by fn, in their order; the
@@ -1323,7 +1341,9 @@ static void back_run(const back_job *j, gx_chunk_fn fn, back_sums *out)
     out->dd = d2;
     out->xx = x2;
     out->probe = p1;
-    out->dz = j->dz ? z + gx_carrier_delta_z(sys, z0f) : 0.0;
+    double z0 = j->dz ? gx_carrier_delta_z(sys, z0f) : 0.0;
+    if (j->zb) j->zb[0] = z0;
+    out->dz = j->dz ? z + z0 : 0.0;
     if (j->p0) gx_cs_sum(j->L->par, nc, offsetof(back_part, ts), 6, out->tspec);
     if (!j->q) return;
     double f0[6];
@@ -1340,7 +1360,8 @@ static void back_run(const back_job *j, gx_chunk_fn fn, back_sums *out)
    (GX_SPEC_BACK): the sum of the loads' reactions gives q̈_0 only at the end
    of the sweep. */
 void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                        const double *Qf, double *x, double *q, double *xs, double *dz, int probe, int spec)
+                        const double *Qf, double *x, double *q, double *xs, double *dz, double *dz_body, int probe,
+                        int spec)
 {
     probe_col pc;
     int have_pc = probe && probe_setup(F, sys, L, &pc);
@@ -1349,11 +1370,11 @@ void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layo
     double p0[6];
     for (int k = 0; k < 6; k++) p0[k] = sys->a0[k] + F->u0[k];
     back_job j = {F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, x, q, xs, dz != NULL, have_pc ? &pc : NULL,
-                  spec ? p0 : NULL, spec ? F->pg : NULL};
+                  spec ? p0 : NULL, spec ? F->pg : NULL, dz ? dz_body : NULL};
     back_sums r;
     if (spec) back_run(&j, have_pc ? back_spec_probe : back_spec, &r);
     else if (have_pc) back_run(&j, back_probe, &r);
-    else back_run(&j, back_plain, &r);
+    else back_run(&j, j.dz ? back_dz : back_plain, &r);
     if (dz) *dz = r.dz;
     if (have_pc) F->probe = r.probe;
     if (!spec) return;
@@ -1443,7 +1464,7 @@ void gx_structured_friction(gx_factor *F, const struct gx_system *sys, const gx_
     gx_cs_sum(L->par, gx_chunks(sys->n), 0, 6, u);
     for (int k = 0; k < 6; k++) u[k] += F->u0[k];
     /* an iteration's sweep (no q̈) compiled apart from the round's last */
-    back_job j = {F, sys, L, Pf, Qf, F->pb, N, ph, u, x, q, xs, dz != NULL, NULL, NULL, NULL};
+    back_job j = {F, sys, L, Pf, Qf, F->pb, N, ph, u, x, q, xs, dz != NULL, NULL, NULL, NULL, NULL};
     back_sums r;
     if (q) back_run(&j, back_friction, &r);
     else back_run(&j, back_iterate, &r);
@@ -1568,7 +1589,7 @@ void gx_structured_refine(gx_factor *F, const struct gx_system *sys, const gx_la
     F->spec = GX_SPEC_NONE;
     carrier_solve(F, u);
     for (int k = 0; k < 6; k++) u[k] += d[k];
-    back_job j = {F, sys, L, Pf, Qf, F->pg, NULL, NULL, u, x, q, xs, 0, NULL, NULL, NULL};
+    back_job j = {F, sys, L, Pf, Qf, F->pg, NULL, NULL, u, x, q, xs, 0, NULL, NULL, NULL, NULL};
     back_sums sums;
     back_run(&j, back_add, &sums);
     *dd = sums.dd;

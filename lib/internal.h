@@ -135,6 +135,17 @@ static inline void gx_prefetch_load(const struct gx_system *sys, size_t i, size_
    bit: the sums are the same, in the same order. */
 #define GX_DEFER_MAX 4096
 
+/* Below this many loads, where a solution without friction goes straight to
+   the report and a refinement step is rare (the bench's systems take one
+   from 16,384 loads, and some between 3,000 and 14,000), the back pass sums
+   min ΔZ body by body as it forms the accelerations, from the arithmetic
+   they share (gx_push_dz), and the report pass takes it from there unless a
+   step has moved x since. Interleaved: 256 loads 0.966, 1,024 0.964, 2,048
+   0.966, 8,192 0.978, 12,000 0.984; 7,000, which takes a step and so sums
+   it twice, 1.003; the Soyuz-like solve 0.993. The same bits either way:
+   the same arithmetic, summed in the same order. */
+#define GX_DZ_BACK_MAX 16384
+
 /* What F->pg, F->tspec hold: nothing; the first sweep on the residual in
    w->r (gx_structured_residual); or on the residual of the solution that
    gx_structured_back formed, with the carrier at its predicted acceleration
@@ -250,6 +261,9 @@ struct gx_work {
     int q_stale;                /* a structured friction iteration left q̈ behind x (gx_refine mends it) */
     int dz_valid;               /* dz is min ΔZ at the current x (that iteration's sweep found it) */
     double dz;
+    double *dz_body;            /* where the back pass may leave min ΔZ body by body for the report:
+                                   the solution's delta_z_by_body, or NULL (not owned) */
+    int dz_by_body;             /* dz_body holds it at the current x, and dz is their sum */
     double *Pf, *Qf;            /* friction force / couple on each load at its pole, 3 n */
     double *ph, *uh;            /* structured: each load's response to its unit friction, 6 n */
     int resp_valid;             /* ph, uh are those of the current factor and channels */
@@ -349,7 +363,8 @@ int gx_factor_build(gx_factor *F, const struct gx_system *sys, gx_layout *L, gx_
                     gx_error *err);
 void gx_factor_solve(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x);
 void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                        const double *Qf, double *x, double *q, double *xs, double *dz, int probe, int spec);
+                        const double *Qf, double *x, double *q, double *xs, double *dz, double *dz_body, int probe,
+                        int spec);
 void gx_structured_unit_response(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i,
                                  const double *g, double *ph, double *uh);
 void gx_structured_unit_solve(const gx_factor *F, const struct gx_system *sys, double *uh, size_t i0, size_t i1);

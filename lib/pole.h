@@ -218,6 +218,26 @@ static inline double gx_load_delta_z(const gx_load *ld, const double *xs, double
     return 0.5 * (ld->inv_m * v3_dot(xs, xs) + v3_dot(t, u));
 }
 
+/* gx_push and gx_load_delta_z of the same wrench w in one, their arithmetic
+   shared (the same bits as the two): the acceleration, −Ψᵀw into f0 (a
+   pairwise sum's block) and into z0f (a plain sum), and min ΔZ returned. */
+static inline double gx_push_dz(const gx_load *ld, const double *w, double *qi, double *f0, double *z0f)
+{
+    double t[3], u[3], c[6];
+    v3_cross(t, ld->rho, w);
+    v3_add(t, t, w + 3);
+    m3_mul_v(u, ld->invI, t);
+    v3_scale(qi, ld->inv_m, w);
+    v3_add(qi + 3, u, ld->a_ang);
+    v3_add(qi, qi, ld->a_lin);
+    gx_psit(ld->r0, w, c);
+    for (int k = 0; k < 6; k++) {
+        f0[k] -= c[k];
+        z0f[k] -= c[k];
+    }
+    return 0.5 * (ld->inv_m * v3_dot(w, w) + v3_dot(t, u));
+}
+
 /* (J q̈ + c)_i of load i's rows at the carrier's acceleration q0 and the
    load's qi: S_i (pole(q̈_i) − Ψ_i q̈_0 + c_i). */
 static inline void gx_rows_rate(const struct gx_system *sys, const gx_layout *L, size_t i, int n, const double *q0,

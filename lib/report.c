@@ -207,10 +207,12 @@ typedef struct report_job {
     gx_motion *m;
     double *by_body;
     int pending;
+    int have_dz;                /* the back pass left min ΔZ in by_body (w->dz_by_body) */
 } report_job;
 
 /* Loads [i0, i1): the held joints (from the chunk's first, chunk_held),
-   the accelerations in own axes, min ΔZ body by body, the residual where
+   the accelerations in own axes, min ΔZ body by body unless the back pass
+   left it (have_dz), the residual where
    refinement left it to this pass (gx_refine), and the sum of every number
    written, so that one test says all are finite. */
 GX_SWEEP static void report_chunk(void *ctx, size_t c, size_t i0, size_t i1)
@@ -223,7 +225,7 @@ GX_SWEEP static void report_chunk(void *ctx, size_t c, size_t i0, size_t i1)
     gx_body_motion *ml = jb->m->loads;
     gx_joint_result *out = jb->out;
     double *by_body = jb->by_body;
-    int pending = jb->pending;
+    int pending = jb->pending, have_dz = jb->have_dz;
     report_part *p = gx_part(w->lay.par, c);
     double f0[6] = {0, 0, 0, 0, 0, 0}, total = 0, sum = 0;
     gx_resid rz = {0, 0, 0, 0, 0, 0};
@@ -240,10 +242,12 @@ GX_SWEEP static void report_chunk(void *ctx, size_t c, size_t i0, size_t i1)
         const double *qi = q + 6 * (i + 1);
         m3_mul_v(ml[i].linear, ld->C, qi);
         m3_mul_v(ml[i].angular, ld->C, qi + 3);
-        double W[6];
-        double z = gx_load_delta_z(ld, gx_row_wrench(w, i, W), f0);
-        if (by_body) by_body[i + 1] = z;
-        total += z;
+        if (!have_dz) {
+            double W[6];
+            double z = gx_load_delta_z(ld, gx_row_wrench(w, i, W), f0);
+            if (by_body) by_body[i + 1] = z;
+            total += z;
+        }
         sum += qi[0] + qi[1] + qi[2] + qi[3] + qi[4] + qi[5];
         if (!w->lay.held[i]) continue;
         gx_joint_result *r = &out[j++];
@@ -265,7 +269,8 @@ static size_t report_sweep(const struct gx_system *sys, struct gx_work *w, gx_jo
     const double *q = w->q;
     v3_set(m->carrier.linear, q);
     v3_set(m->carrier.angular, q + 3);
-    report_job jb = {sys, w, out, m, by_body, w->res_pending};
+    /* the back pass's sums are the ones taken here, in the same order */
+    report_job jb = {sys, w, out, m, by_body, w->res_pending, by_body && w->dz_by_body && by_body == w->dz_body};
     GX_PAR_RUN(w->lay.par, sys->n, report_chunk, &jb);
     double f0[6] = {0, 0, 0, 0, 0, 0}, total = 0, sum = 0;
     gx_resid rz = {0, 0, 0, 0, 0, 0};
@@ -277,9 +282,13 @@ static size_t report_sweep(const struct gx_system *sys, struct gx_work *w, gx_jo
         sum += p->sum;
         gx_resid_add(&rz, &p->rz);
     }
-    double z0 = gx_carrier_delta_z(sys, f0);
-    if (by_body) by_body[0] = z0;
-    *dz = total + z0;
+    if (jb.have_dz) {
+        *dz = w->dz;
+    } else {
+        double z0 = gx_carrier_delta_z(sys, f0);
+        if (by_body) by_body[0] = z0;
+        *dz = total + z0;
+    }
     if (jb.pending) {
         w->res = rz;
         w->res_pending = 0;
@@ -480,9 +489,14 @@ gx_code gx_solve(const gx_system *sys, gx_solution *s, gx_error *err)
     memset(w->held, 1, sys->n);
     gx_config_result cr;
     w->record = 1;
-    if (gx_solve_config(sys, w, w->held, &cr, err)) return err->code;
+    /* the back pass may leave min ΔZ in the solution's array for this report alone */
+    w->dz_body = s->delta_z_by_body;
+    int bad = gx_solve_config(sys, w, w->held, &cr, err);
     double acc;
-    s->n_joints = report_pass(sys, w, s->joints, &s->accelerations, s->delta_z_by_body, &s->min_delta_z, &acc);
+    if (!bad)
+        s->n_joints = report_pass(sys, w, s->joints, &s->accelerations, s->delta_z_by_body, &s->min_delta_z, &acc);
+    w->dz_body = NULL;
+    if (bad) return err->code;
     fill_diagnostics(sys, w, &s->diagnostics);
     fill_friction(sys, w, &cr, &s->friction);
     config_warnings(s, &cr, w->cond, s->diagnostics.backward_error, "");

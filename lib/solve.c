@@ -142,7 +142,7 @@ int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w, int che
     gx_factor *F = &w->fac;
     size_t n = L->n_rows;
     const double *Pf = friction_P(w), *Qf = Pf ? w->Qf : NULL;
-    w->q_stale = w->dz_valid = 0;
+    w->q_stale = w->dz_valid = w->dz_by_body = 0;
     if (F->kind == GX_SOLVER_STRUCTURED) {
         if (Pf) {
             unit_responses(sys, w);
@@ -152,12 +152,16 @@ int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w, int che
             w->q_stale = it;
             w->dz_valid = it && w->record;
         } else {
-            /* a friction round's history starts from this solution */
-            int z = w->record && sys->any_friction;
+            /* a friction round's history starts from this solution; a report
+               that follows at once, where no step is expected (GX_DZ_BACK_MAX),
+               takes min ΔZ body by body from it */
+            int by_body = w->dz_body && w->report_next && check && sys->n < GX_DZ_BACK_MAX && !w->step_seen;
+            int z = (w->record && sys->any_friction) || by_body;
             int probe = !F->sharpened && !F->have_probe && gx_would_warn(w->cond, 0.0);
-            gx_structured_back(F, sys, L, NULL, NULL, w->x, w->q, w->xs, z ? &w->dz : NULL, probe,
-                               check && sys->n >= GX_SPEC_MIN);
+            gx_structured_back(F, sys, L, NULL, NULL, w->x, w->q, w->xs, z ? &w->dz : NULL,
+                               by_body ? w->dz_body : NULL, probe, check && sys->n >= GX_SPEC_MIN);
             w->dz_valid = z;
+            w->dz_by_body = by_body;
         }
     } else {
         ensure_b(sys, w);
@@ -232,7 +236,7 @@ static void refine_steps(const struct gx_system *sys, struct gx_work *w, int bli
             gx_apply(sys, L, w->x, Pf, Qf, w->q, w->xs);
         }
         w->refinement_steps++;
-        w->dz_valid = 0;
+        w->dz_valid = w->dz_by_body = 0;
         if (step == 2 || dd <= 16 * DBL_EPSILON * DBL_EPSILON * xx) {
             w->res_pending = 1;
             break;

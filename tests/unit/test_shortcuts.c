@@ -27,7 +27,11 @@
      the report, which then runs again; a solution whose last solve took a
      step sums the next residual first. The response must be the same to the
      bit by either route: on a fresh solution, on one that just took a step or
-     just took none, and on one pushed onto the other route. */
+     just took none, and on one pushed onto the other route.
+   - Below GX_DZ_BACK_MAX loads, without friction, the back pass sums min ΔZ
+     body by body as it forms the accelerations, and the report takes it from
+     there unless a step moved x: each body's and the total must be, to the
+     bit, those gx_min_delta_z sums from the reported solution. */
 #include "testlib.h"
 #include "internal.h"
 
@@ -264,7 +268,7 @@ static double after_step(gx_system *sys, struct gx_work *w, int blind, double *d
 {
     gx_layout *L = &w->lay;
     double xx;
-    gx_structured_back(&w->fac, sys, L, NULL, NULL, w->x, w->q, w->xs, NULL, 0, 1);
+    gx_structured_back(&w->fac, sys, L, NULL, NULL, w->x, w->q, w->xs, NULL, NULL, 0, 1);
     assert_int_equal(w->fac.spec, GX_SPEC_BACK);
     if (!blind) {
         gx_residual(sys, L, w->q, w->x, w->b, w->r, &w->res);
@@ -291,7 +295,7 @@ static void test_the_step_from_the_back_pass_gains_as_much(void **state)
             struct gx_work *w = sol->work_;
             if (sizes[k] >= GX_SPEC_MIN) assert_true(sol->diagnostics.refinement_steps >= 1);
             /* the back pass's solution and its residual, summed apart */
-            gx_structured_back(&w->fac, sys, &w->lay, NULL, NULL, w->x, w->q, w->xs, NULL, 0, 0);
+            gx_structured_back(&w->fac, sys, &w->lay, NULL, NULL, w->x, w->q, w->xs, NULL, NULL, 0, 0);
             gx_residual(sys, &w->lay, w->q, w->x, w->b, w->r, &w->res);
             double before = relative_residual(w), dd_blind, dd_plain;
             double blind = after_step(sys, w, 1, &dd_blind), plain = after_step(sys, w, 0, &dd_plain);
@@ -363,6 +367,51 @@ static void test_the_residual_left_to_the_report_changes_no_bit(void **state)
     assert_true(stepped >= 1 && plain >= 1);
 }
 
+static void test_the_least_constraint_from_the_back_pass_is_the_reports(void **state)
+{
+    (void)state;
+    static const size_t sizes[] = {1, 6, 40, 300, 1024, 5000, 12000};
+    int taken = 0, taken_chunked = 0, solves = 0;
+    for (size_t k = 0; k < sizeof sizes / sizeof *sizes; k++)
+        for (int light = 0; light < 2; light++) {
+            assert_true(sizes[k] < GX_DZ_BACK_MAX);
+            gx_system_def def;
+            tl_random_system(8100 + 2 * k + (size_t)light, sizes[k], NULL, &def);
+            def.options.solver = GX_SOLVER_STRUCTURED;
+            tl_scale_carrier(&def, light ? 1e-3 : 1e8);   /* a heavy carrier: no step, as a rule */
+            def.options.threads = sizes[k] >= 1024 ? 2 : 1;   /* the chunks on two threads too */
+            gx_system *sys = tl_system_new_ok(&def);
+            gx_solution *sol = gx_solution_new();
+            for (int again = 0; again < 2; again++) {   /* a fresh solution, then one that has solved */
+                tl_solve_ok(sys, sol);
+                struct gx_work *w = sol->work_;
+                size_t nb = sizes[k] + 1;
+                double *z = malloc(nb * sizeof *z);
+                assert_non_null(z);
+                double total = gx_min_delta_z(sys, w, z);
+                for (size_t b = 0; b < nb; b++)
+                    if (memcmp(&z[b], &sol->delta_z_by_body[b], sizeof *z) != 0)
+                        fail_msg("L = %zu: body %zu's min ΔZ %a reported, %a summed from the solution", sizes[k], b,
+                                 sol->delta_z_by_body[b], z[b]);
+                if (total != sol->min_delta_z)
+                    fail_msg("L = %zu: min ΔZ %a reported, %a summed from the solution", sizes[k], sol->min_delta_z,
+                             total);
+                print_message("[ DZ       ] L = %zu%s: %d step(s), min ΔZ %s\n", sizes[k],
+                              light ? " (light carrier)" : " (heavy carrier)", sol->diagnostics.refinement_steps,
+                              w->dz_by_body ? "from the back pass" : "by the report");
+                taken += w->dz_by_body;
+                taken_chunked += w->dz_by_body && gx_chunks(sizes[k]) > 1;
+                solves++;
+                free(z);
+            }
+            gx_solution_free(sol);
+            gx_system_free(sys);
+            tl_system_def_free(&def);
+        }
+    /* both routes, and the back pass's in chunks */
+    assert_true(taken >= 6 && taken < solves && taken_chunked >= 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -371,6 +420,7 @@ int main(void)
         cmocka_unit_test(test_the_residual_folded_into_other_sweeps_is_the_same),
         cmocka_unit_test(test_the_step_from_the_back_pass_gains_as_much),
         cmocka_unit_test(test_the_residual_left_to_the_report_changes_no_bit),
+        cmocka_unit_test(test_the_least_constraint_from_the_back_pass_is_the_reports),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
