@@ -1180,7 +1180,8 @@ typedef struct back_job {
    accelerations q̈ unless q is NULL (a friction iteration needs only the
    joints; the carrier's waits for back_run), and with dz the least
    constraint min ΔZ as gx_min_delta_z has it (the history's, and the
-   report's, at no sweep of its own; each body's into zb too), and with p0
+   report's, at no sweep of its own), and with zb (q given and kept, no
+   friction nor p0) each body's min ΔZ into zb too, and with p0
    (q̈ given) a refinement step's first sweep on the rows' residual at the
    carrier's acceleration p0, into pgs and the part's ts
    (gx_structured_back). Without keep, the loads' R, M and q̈ are formed
@@ -1227,22 +1228,20 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
         }
         double xs_dead[6], q_dead[6];
         gx_wrench(sys, L, i, x, W, keep ? xs + 6 * i : xs_dead);
-        /* min ΔZ from the wrench that moves the load (gx_push_dz shares its
-           arithmetic), unless friction adds to it */
-        double zi = 0.0, *qi = NULL;
-        if (dz && (!q || Pf)) zi = gx_load_delta_z(ld, W, z0f);
-        if (q) {
-            if (Pf) { v3_add(W, W, Pf + 3 * i); v3_add(W + 3, W + 3, Qf + 3 * i); }
-            qi = keep ? q + 6 * (i + 1) : q_dead;
-            if (dz && !Pf) zi = gx_push_dz(ld, W, qi, fs.cur, z0f);
-            else gx_push(ld, W, qi, fs.cur);
+        if (zb) {   /* back_dz: min ΔZ from the arithmetic of q̈ (gx_push_dz) */
+            double zi = gx_push_dz(ld, W, q + 6 * (i + 1), fs.cur, z0f);
             gx_ps_next(&fs);
-        }
-        if (dz) {
             z += zi;
-            if (zb) zb[i + 1] = zi;
+            zb[i + 1] = zi;
+            continue;
         }
-        if (qi && p0 && n) {
+        if (dz) z += gx_load_delta_z(ld, W, z0f);
+        if (!q) continue;
+        if (Pf) { v3_add(W, W, Pf + 3 * i); v3_add(W + 3, W + 3, Qf + 3 * i); }
+        double *qi = keep ? q + 6 * (i + 1) : q_dead;
+        gx_push(ld, W, qi, fs.cur);
+        gx_ps_next(&fs);
+        if (p0 && n) {
             double v[6];
             gx_rows_rate(sys, L, i, n, p0, qi, v);
             for (int k = 0; k < n; k++) v[k] = -v[k];
@@ -1267,45 +1266,45 @@ static GX_ALWAYS_INLINE void back_sweep(const gx_factor *F, const struct gx_syst
 GX_SWEEP static void back_spec_probe(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 0, j->dz, j->zb,
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 0, j->dz, NULL,
                j->pc, j->p0, j->pgs, i0, i1, BACK_PART(j, c));
 }
 GX_SWEEP static void back_spec(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 0, j->dz, j->zb,
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 0, j->dz, NULL,
                NULL, j->p0, j->pgs, i0, i1, BACK_PART(j, c));
 }
 GX_SWEEP static void back_probe(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 1, j->dz, j->zb,
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 1, j->dz, NULL,
                j->pc, NULL, NULL, i0, i1, BACK_PART(j, c));
 }
 GX_SWEEP static void back_plain(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 1, 0, NULL, NULL,
-               NULL, NULL, i0, i1, BACK_PART(j, c));
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 1, j->dz, NULL,
+               NULL, NULL, NULL, i0, i1, BACK_PART(j, c));
 }
-/* back_plain with min ΔZ (body by body too, with zb) */
+/* back_plain with min ΔZ body by body, no friction (zb given) */
 GX_SWEEP static void back_dz(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 1, 1, j->zb, NULL,
+    back_sweep(j->F, j->sys, j->L, NULL, NULL, j->base, NULL, NULL, j->u, 0, j->x, j->q, j->xs, 1, 1, j->zb, NULL,
                NULL, NULL, i0, i1, BACK_PART(j, c));
 }
 GX_SWEEP static void back_friction(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, j->N, j->ph, j->u, 0, j->x, j->q, j->xs, 1, j->dz, j->zb,
+    back_sweep(j->F, j->sys, j->L, j->Pf, j->Qf, j->base, j->N, j->ph, j->u, 0, j->x, j->q, j->xs, 1, j->dz, NULL,
                NULL, NULL, NULL, i0, i1, BACK_PART(j, c));
 }
 /* a friction iteration's: no q̈ */
 GX_SWEEP static void back_iterate(void *ctx, size_t c, size_t i0, size_t i1)
 {
     const back_job *j = ctx;
-    back_sweep(j->F, j->sys, j->L, NULL, NULL, j->base, j->N, j->ph, j->u, 0, j->x, NULL, j->xs, 1, j->dz, j->zb,
+    back_sweep(j->F, j->sys, j->L, NULL, NULL, j->base, j->N, j->ph, j->u, 0, j->x, NULL, j->xs, 1, j->dz, NULL,
                NULL, NULL, NULL, i0, i1, BACK_PART(j, c));
 }
 GX_SWEEP static void back_add(void *ctx, size_t c, size_t i0, size_t i1)
@@ -1374,7 +1373,7 @@ void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layo
     back_sums r;
     if (spec) back_run(&j, have_pc ? back_spec_probe : back_spec, &r);
     else if (have_pc) back_run(&j, back_probe, &r);
-    else back_run(&j, j.dz ? back_dz : back_plain, &r);
+    else back_run(&j, j.zb && !Pf ? back_dz : back_plain, &r);
     if (dz) *dz = r.dz;
     if (have_pc) F->probe = r.probe;
     if (!spec) return;
