@@ -1350,7 +1350,8 @@ static void back_run(const back_job *j, gx_chunk_fn fn, back_sums *out)
     gx_carrier_acc(sys, f0, j->q);
 }
 
-/* The back pass of the solution without friction (min ΔZ too with dz). With
+/* The back pass of the solution without friction (min ΔZ too with dz, and
+   into dz_body body by body where it can: returns 1 if it did). With
    probe, the condition estimate's unit column is found in the same sweep, its
    norm kept for gx_condition_sharpen: the caller asks where the bound alone
    will warn, whatever the backward error (the column costs no sweep of its
@@ -1358,9 +1359,9 @@ static void back_run(const back_job *j, gx_chunk_fn fn, back_sums *out)
    rows' residual at the carrier's acceleration p0 = a0 + u its x implies
    (GX_SPEC_BACK): the sum of the loads' reactions gives q̈_0 only at the end
    of the sweep. */
-void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                        const double *Qf, double *x, double *q, double *xs, double *dz, double *dz_body, int probe,
-                        int spec)
+int gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
+                       const double *Qf, double *x, double *q, double *xs, double *dz, double *dz_body, int probe,
+                       int spec)
 {
     probe_col pc;
     int have_pc = probe && probe_setup(F, sys, L, &pc);
@@ -1369,17 +1370,28 @@ void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layo
     double p0[6];
     for (int k = 0; k < 6; k++) p0[k] = sys->a0[k] + F->u0[k];
     back_job j = {F, sys, L, Pf, Qf, F->pb, NULL, NULL, F->u0, x, q, xs, dz != NULL, have_pc ? &pc : NULL,
-                  spec ? p0 : NULL, spec ? F->pg : NULL, dz ? dz_body : NULL};
+                  spec ? p0 : NULL, spec ? F->pg : NULL, NULL};
+    /* min ΔZ body by body by back_dz alone: not with the probe's column, a
+       step's first sweep or friction */
+    int by_body = dz && dz_body && q && !Pf && !spec && !have_pc;
     back_sums r;
-    if (spec) back_run(&j, have_pc ? back_spec_probe : back_spec, &r);
-    else if (have_pc) back_run(&j, back_probe, &r);
-    else back_run(&j, j.zb && !Pf ? back_dz : back_plain, &r);
+    if (spec) {
+        back_run(&j, have_pc ? back_spec_probe : back_spec, &r);
+    } else if (have_pc) {
+        back_run(&j, back_probe, &r);
+    } else if (by_body) {
+        j.zb = dz_body;
+        back_run(&j, back_dz, &r);
+    } else {
+        back_run(&j, back_plain, &r);
+    }
     if (dz) *dz = r.dz;
     if (have_pc) F->probe = r.probe;
-    if (!spec) return;
+    if (!spec) return by_body;
     memcpy(F->tspec, r.tspec, sizeof F->tspec);
     for (int k = 0; k < 6; k++) F->dspec[k] = q[k] - p0[k];
     F->spec = GX_SPEC_BACK;
+    return 0;
 }
 
 /* The solve at friction, from the ideal right-hand side the factor pass

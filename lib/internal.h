@@ -362,9 +362,9 @@ static inline int gx_would_warn(double cond, double berr)
 int gx_factor_build(gx_factor *F, const struct gx_system *sys, gx_layout *L, gx_solver_kind kind, double *b,
                     gx_error *err);
 void gx_factor_solve(gx_factor *F, const struct gx_system *sys, const gx_layout *L, double *x);
-void gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
-                        const double *Qf, double *x, double *q, double *xs, double *dz, double *dz_body, int probe,
-                        int spec);
+int gx_structured_back(gx_factor *F, const struct gx_system *sys, const gx_layout *L, const double *Pf,
+                       const double *Qf, double *x, double *q, double *xs, double *dz, double *dz_body, int probe,
+                       int spec);
 void gx_structured_unit_response(const gx_factor *F, const struct gx_system *sys, const gx_layout *L, size_t i,
                                  const double *g, double *ph, double *uh);
 void gx_structured_unit_solve(const gx_factor *F, const struct gx_system *sys, double *uh, size_t i0, size_t i1);

@@ -158,10 +158,9 @@ int gx_solve_at_friction(const struct gx_system *sys, struct gx_work *w, int che
             int by_body = w->dz_body && w->report_next && check && sys->n < GX_DZ_BACK_MAX && !w->step_seen;
             int z = (w->record && sys->any_friction) || by_body;
             int probe = !F->sharpened && !F->have_probe && gx_would_warn(w->cond, 0.0);
-            gx_structured_back(F, sys, L, NULL, NULL, w->x, w->q, w->xs, z ? &w->dz : NULL,
-                               by_body ? w->dz_body : NULL, probe, check && sys->n >= GX_SPEC_MIN);
+            w->dz_by_body = gx_structured_back(F, sys, L, NULL, NULL, w->x, w->q, w->xs, z ? &w->dz : NULL,
+                                               by_body ? w->dz_body : NULL, probe, check && sys->n >= GX_SPEC_MIN);
             w->dz_valid = z;
-            w->dz_by_body = by_body;
         }
     } else {
         ensure_b(sys, w);

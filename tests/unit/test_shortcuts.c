@@ -367,49 +367,96 @@ static void test_the_residual_left_to_the_report_changes_no_bit(void **state)
     assert_true(stepped >= 1 && plain >= 1);
 }
 
+/* min ΔZ body by body and its sum as reported, against gx_min_delta_z from
+   the reported solution: to the bit. */
+static void same_least_constraint(const gx_system *sys, const gx_solution *sol, size_t n_loads)
+{
+    size_t nb = n_loads + 1;
+    double *z = malloc(nb * sizeof *z);
+    assert_non_null(z);
+    double total = gx_min_delta_z(sys, sol->work_, z);
+    for (size_t b = 0; b < nb; b++)
+        if (memcmp(&z[b], &sol->delta_z_by_body[b], sizeof *z) != 0)
+            fail_msg("L = %zu: body %zu's min ΔZ %a reported, %a summed from the solution", n_loads, b,
+                     sol->delta_z_by_body[b], z[b]);
+    if (total != sol->min_delta_z)
+        fail_msg("L = %zu: min ΔZ %a reported, %a summed from the solution", n_loads, sol->min_delta_z, total);
+    free(z);
+}
+
+/* Three boosters on fixed joints, one with an inertia 10⁷ times the others':
+   the condition bound warns, so the back pass sums the probe's column, and no
+   refinement step follows (the fuzzer's find: the probe's sweep had left
+   min ΔZ body by body to the back pass and not written it). */
+static const char probe_no_step[] =
+    "{\"carrier\":{\"name\":\"core\",\"mass\":776000.0,\"inertia\":[5901480.0,225772026.66666672,225772026.6666"
+    "6672],\"angular_velocity\":[0.0,0.008,0.0],\"active\":{\"force\":[7600000.0,0.0,0.0],\"moment\":[0.0,0.0"
+    ",0.0]}},\"loads\":[{\"name\":\"zenit-1\",\"mass\":355000.0,\"inertia\":[6737.4495,45333721.875,45333721.87"
+    "5],\"orientation\":{\"quaternion\":[1.0,0.0,0.0,0.0]},\"active\":{\"force\":[7900000.0,0.0,0.0],\"moment\""
+    ":[0.0,0.0,0.0]},\"joint\":{\"type\":\"fixed\",\"pole\":{\"load\":[0.0,-1.95,0.0],\"carrier\":[-8.0,3.9,0.0]}"
+    "}},{\"name\":\"zenit-2\",\"mass\":355000.0,\"inertia\":[674943.75,45333721.875,453337215333721.9],\"orien"
+    "tation\":{\"quaternion\":[6.123233995736766e-17,1.0,0.0,0.0]},\"active\":{\"force\":[7900000.0,0.0,0.0]"
+    ",\"moment\":[0.0,0.0,0.0]},\"joint\":{\"type\":\"fixed\",\"pole\":{\"load\":[0.0,-1.95,0.0],\"carrier\":[-8.0,"
+    "-3.9,0.0]}}},{\"name\":\"zenit-4\",\"mass\":355000.0,\"inertia\":[674943.75,45333721.875,45333721.875],\""
+    "orientation\":{\"quaternion\":[-0.7071067811865475,0.7071067811865476,0.0,0.0]},\"active\":{\"force\":["
+    "7900000.0,0.0,0.0],\"moment\":[0.0,0.0,0.0]},\"joint\":{\"type\":\"fixed\",\"pole\":{\"load\":[0.0,-1.95,0.0"
+    "],\"carrier\":[-8.0,0.0,-3.9]}}}],\"gravity\":[-9.81,0.0,0.0]}";
+
 static void test_the_least_constraint_from_the_back_pass_is_the_reports(void **state)
 {
     (void)state;
     static const size_t sizes[] = {1, 6, 40, 300, 1024, 5000, 12000};
-    int taken = 0, taken_chunked = 0, solves = 0;
+    /* carriers: heavy (no step, as a rule), light (steps), and so light that
+       the condition bound warns and the back pass sums the probe's column */
+    static const double scale[] = {1e8, 1e-3, 1e-6};
+    int taken = 0, taken_chunked = 0, solves = 0, probed = 0;
     for (size_t k = 0; k < sizeof sizes / sizeof *sizes; k++)
-        for (int light = 0; light < 2; light++) {
+        for (int light = 0; light < 3; light++) {
             assert_true(sizes[k] < GX_DZ_BACK_MAX);
             gx_system_def def;
-            tl_random_system(8100 + 2 * k + (size_t)light, sizes[k], NULL, &def);
+            tl_random_system(8100 + 3 * k + (size_t)light, sizes[k], NULL, &def);
             def.options.solver = GX_SOLVER_STRUCTURED;
-            tl_scale_carrier(&def, light ? 1e-3 : 1e8);   /* a heavy carrier: no step, as a rule */
+            tl_scale_carrier(&def, scale[light]);
             def.options.threads = sizes[k] >= 1024 ? 2 : 1;   /* the chunks on two threads too */
             gx_system *sys = tl_system_new_ok(&def);
             gx_solution *sol = gx_solution_new();
-            for (int again = 0; again < 2; again++) {   /* a fresh solution, then one that has solved */
+            size_t nb = sizes[k] + 1;
+            /* a fresh solution, then the same one again with its arrays
+               poisoned: whatever route is not taken must leave nothing stale */
+            for (int again = 0; again < 2; again++) {
+                if (again)
+                    for (size_t b = 0; b < nb; b++) sol->delta_z_by_body[b] = NAN;
                 tl_solve_ok(sys, sol);
                 struct gx_work *w = sol->work_;
-                size_t nb = sizes[k] + 1;
-                double *z = malloc(nb * sizeof *z);
-                assert_non_null(z);
-                double total = gx_min_delta_z(sys, w, z);
-                for (size_t b = 0; b < nb; b++)
-                    if (memcmp(&z[b], &sol->delta_z_by_body[b], sizeof *z) != 0)
-                        fail_msg("L = %zu: body %zu's min ΔZ %a reported, %a summed from the solution", sizes[k], b,
-                                 sol->delta_z_by_body[b], z[b]);
-                if (total != sol->min_delta_z)
-                    fail_msg("L = %zu: min ΔZ %a reported, %a summed from the solution", sizes[k], sol->min_delta_z,
-                             total);
-                print_message("[ DZ       ] L = %zu%s: %d step(s), min ΔZ %s\n", sizes[k],
-                              light ? " (light carrier)" : " (heavy carrier)", sol->diagnostics.refinement_steps,
+                probed += w->fac.have_probe;
+                same_least_constraint(sys, sol, sizes[k]);
+                print_message("[ DZ       ] L = %zu, carrier ×%g: %d step(s)%s, min ΔZ %s\n", sizes[k], scale[light],
+                              sol->diagnostics.refinement_steps, w->fac.have_probe ? ", the probe's column" : "",
                               w->dz_by_body ? "from the back pass" : "by the report");
                 taken += w->dz_by_body;
                 taken_chunked += w->dz_by_body && gx_chunks(sizes[k]) > 1;
                 solves++;
-                free(z);
             }
             gx_solution_free(sol);
             gx_system_free(sys);
             tl_system_def_free(&def);
         }
-    /* both routes, and the back pass's in chunks */
-    assert_true(taken >= 6 && taken < solves && taken_chunked >= 1);
+    /* both routes, the back pass's in chunks, and the probe's sweep */
+    assert_true(taken >= 6 && taken < solves && taken_chunked >= 1 && probed >= 2);
+
+    gx_error err;
+    gx_limits lim = {0};
+    gx_system *sys = gx_decode(probe_no_step, strlen(probe_no_step), &lim, &err);
+    assert_non_null(sys);
+    gx_solution *sol = gx_solution_new();
+    tl_solve_ok(sys, sol);
+    for (size_t b = 0; b < 4; b++) sol->delta_z_by_body[b] = NAN;
+    tl_solve_ok(sys, sol);
+    assert_true(sol->work_->fac.have_probe);
+    assert_int_equal(sol->diagnostics.refinement_steps, 0);
+    same_least_constraint(sys, sol, 3);
+    gx_solution_free(sol);
+    gx_system_free(sys);
 }
 
 int main(void)
