@@ -6,7 +6,7 @@ WARN    := -Wall -Wextra -Wpedantic -Werror -Wshadow -Wwrite-strings -Wundef
 # Instruction scheduling tuned to the CPU that builds, where the compiler
 # can: the instruction set stays the target's (a binary runs wherever the
 # untuned one does, and answers to the same bits); 2-4 % on the solver here
-# (README, Performance). `make TUNE=` builds untuned. The compiler is asked
+# (bench/NOTES.md). `make TUNE=` builds untuned. The compiler is asked
 # once (:=), not at every command the flags expand in.
 ifeq ($(origin TUNE),undefined)
 TUNE    := $(shell $(CC) -mtune=native -E -x c /dev/null >/dev/null 2>&1 && echo -mtune=native)
@@ -19,7 +19,7 @@ ALL_CFLAGS = $(STD) $(WARN) $(OPT) -fPIC -Iinclude -Ilib $(FILE_CFLAGS) $(CFLAGS
 # copied, then cleared) 24 times every 128 loads, and GCC makes those loops
 # calls of memmove and memset, whose start-up costs more than the copy; kept
 # loops, 256 loads take 0.977 of the time, 1,024 0.983 (friction too), 4,096
-# 0.98-0.995, 262,144 and the Soyuz-like solves even (README, Performance).
+# 0.98-0.995, 262,144 and the Soyuz-like solves even (bench/NOTES.md).
 # The bits are the same.
 # Explicit memcpy and memset stay calls. Where the compiler has the flag.
 NODIST  := $(shell $(CC) -Werror -fno-tree-loop-distribute-patterns -c -x c /dev/null -o /dev/null 2>/dev/null && echo -fno-tree-loop-distribute-patterns)
