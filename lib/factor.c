@@ -781,16 +781,31 @@ LANES_V4 static void lanes_factor(gx_factor *F, const struct gx_system *sys, con
             ls->acc[LS_T + 3 + a] -= (pb[3 + a] + t[a]) * act;
         }
     }
+    /* each lane's P_i (and P_iβ_i) transposed back into its own row, stored
+       a vector at a time: element by element, the scatter was a third of
+       the kernel */
+    const lane_v z = {0};
+    lane_v Pt[3][8], Bt[8];
+    lanes_transpose(M, Pt[0]);
+    lanes_transpose(M + 8, Pt[1]);
+    const lane_v tail[8] = {M[16], M[17], M[18], M[19], M[20], z, z, z};
+    lanes_transpose(tail, Pt[2]);
+    if (b) {
+        const lane_v pbs[8] = {pb[0], pb[1], pb[2], pb[3], pb[4], pb[5], z, z};
+        lanes_transpose(pbs, Bt);
+    }
     for (int l = 0; l < g->m; l++) {
         size_t i = g->idx[l];
         double *P = F->P + NTRI * i;
-        for (int c = 0; c < NTRI; c++) P[c] = M[c][l];
+        memcpy(P, &Pt[0][l], 8 * sizeof *P);
+        memcpy(P + 8, &Pt[1][l], 8 * sizeof *P);
+        memcpy(P + 16, &Pt[2][l], (NTRI - 16) * sizeof *P);
         F->ball[i] = 0;
         note_trace(fs, tr[l], i);
         if (!b) continue;
         double *bi = b + L->off[i], *pbi = F->pb + 6 * i;
         for (int r = 0; r < n; r++) bi[r] = bro[r][l];
-        for (int a = 0; a < 6; a++) pbi[a] = pb[a][l];
+        memcpy(pbi, &Bt[l], 6 * sizeof *pbi);
     }
     if (++ls->steps == GX_PS_BLOCK) lanes_flush(ls, fs);
 }
